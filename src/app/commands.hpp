@@ -1,0 +1,31 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace hopper {
+
+struct RunOptions {
+    std::string scene;
+    std::string out;               ///< results file; default: <scene stem>.h5 in the working dir
+    int threads = 0;               ///< 0 = OpenMP default
+    int64_t checkpoint_every = 0;  ///< steps; 0 = no checkpoints
+    std::string restart;           ///< checkpoint to continue from
+    bool quiet = false;
+};
+int run_command(const RunOptions& options);
+
+int info_command(const std::string& scene_path);
+
+struct BenchOptions {
+    std::string scene = "input/flat_D3.yaml";
+    std::vector<int> threads = {1, 2};
+    int64_t warmup_steps = 2000;
+    int64_t steps = 3000;
+    int64_t discharge_lead_steps = 20000;  ///< steps after opening before discharge is timed
+};
+int bench_command(const BenchOptions& options);
+
+/// Sets the OpenMP thread count (0 keeps the default).
+void set_threads(int threads);
+
+}  // namespace hopper

@@ -1,0 +1,34 @@
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "model/features.hpp"
+#include "model/timestep_analysis.hpp"
+#include "scene/funnel_shape.hpp"
+#include "state/memory_estimate.hpp"
+
+namespace hopper {
+
+int info_command(const std::string& path) {
+    const SceneDesc s = load_scene(path);
+    const Features f = derive_features(s);
+    const FunnelShape shape = funnel_shape(s);
+    fmt::print("scene {}\n", s.path);
+    fmt::print("  particles   {} of d = {:.4g} m, rho = {:g} kg/m^3, m = {:.4e} kg\n", s.count,
+               s.diameter, s.density, s.particle_mass());
+    fmt::print("  funnel      D0 = {:.4g} m ({:.2f} d), D = {:.4g} m ({:.2f} d), theta = {:g} deg, "
+               "cone height {:.4g} m\n",
+               s.funnel_diameter, s.funnel_diameter / s.diameter, s.orifice_diameter,
+               s.orifice_diameter / s.diameter, s.cone_angle_deg, shape.cone_top_z);
+    fmt::print("  features    {}\n", f.describe());
+    fmt::print("{}", describe_timestep(s, analyse_timestep(s)));
+    const MemoryEstimate m = estimate_memory(s, f);
+    fmt::print("memory estimate (CPU backend)\n"
+               "  particles   {:.2f} MiB ({} B each)\n"
+               "  contacts    {:.2f} MiB (~{} partners each, {} B per partner)\n"
+               "  total       {:.2f} MiB\n",
+               m.particle_bytes / 1048576.0, m.bytes_per_particle, m.contact_bytes / 1048576.0,
+               m.partners_per_particle, m.bytes_per_partner, m.total() / 1048576.0);
+    return 0;
+}
+
+}  // namespace hopper

@@ -1,0 +1,59 @@
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+
+using namespace hopper;
+
+int main(int argc, char** argv) {
+    CLI::App app{"hopper: DEM simulation of granular discharge and clogging in 3-D funnels"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "hopper " HOPPER_VERSION);
+
+    RunOptions run;
+    CLI::App* run_cmd = app.add_subcommand("run", "run one replica of a scene: pour, settle, open, "
+                                                  "discharge until the first clog");
+    run_cmd->add_option("scene", run.scene, "scene file (YAML, see input/SCHEMA.md)")->required();
+    run_cmd->add_option("--out,-o", run.out, "results file (HDF5); default <scene name>.h5");
+    run_cmd->add_option("--threads,-t", run.threads, "CPU threads (default: all cores)")
+        ->check(CLI::NonNegativeNumber);
+    run_cmd->add_option("--checkpoint-every", run.checkpoint_every,
+                        "write <out>.checkpoint.h5 every this many steps (a multiple of "
+                        "output.check_every)")
+        ->check(CLI::NonNegativeNumber);
+    run_cmd->add_option("--restart", run.restart, "continue from this checkpoint")
+        ->check(CLI::ExistingFile);
+    run_cmd->add_flag("--quiet,-q", run.quiet, "no progress line");
+
+    std::string info_scene;
+    CLI::App* info_cmd = app.add_subcommand("info", "print the derived feature set, the time-step "
+                                                    "analysis and the memory estimate of a scene");
+    info_cmd->add_option("scene", info_scene, "scene file")->required();
+
+    BenchOptions bench;
+    CLI::App* bench_cmd = app.add_subcommand("bench", "CPU benchmark table: settling and discharge "
+                                                      "of a scene, with and without friction");
+    bench_cmd->add_option("--scene", bench.scene, "scene to benchmark")->check(CLI::ExistingFile);
+    bench_cmd->add_option("--threads", bench.threads, "thread counts to compare");
+    bench_cmd->add_option("--steps", bench.steps, "timed steps per measurement");
+    bench_cmd->add_option("--warmup", bench.warmup_steps, "untimed steps before each measurement");
+    bench_cmd->add_option("--discharge-lead", bench.discharge_lead_steps,
+                          "steps between opening and the timed discharge steps");
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*run_cmd) return run_command(run);
+        if (*info_cmd) return info_command(info_scene);
+        if (*bench_cmd) return bench_command(bench);
+    } catch (const SceneError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return kExitScene;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return kExitRunError;
+    }
+    return kExitUsage;
+}

@@ -1,0 +1,150 @@
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cpu/contact_rows_builder.hpp"
+#include "cpu/force_loops.hpp"
+#include "physics/integration.hpp"
+#include "sim/backend.hpp"
+
+namespace hopper {
+
+namespace {
+
+/// The CPU backend for one compiled feature set.
+template <class FS>
+class CpuBackend final : public Backend {
+public:
+    explicit CpuBackend(const SimParams& params) : m_params(params) {}
+
+    std::string name() const override { return "cpu"; }
+
+    void load(const SimState& state) override {
+        m_state = state;
+        std::vector<int32_t> identity(m_state.particles.size());
+        for (std::size_t i = 0; i < identity.size(); ++i) identity[i] = static_cast<int32_t>(i);
+        rebuild(state.rows, identity);
+    }
+
+    void store(SimState& state) const override { state = m_state; }
+
+    void set_baffle(bool closed) override {
+        if (m_baffle_closed && !closed && FS::kFriction) {
+            auto& h = m_state.particles.wall_history;
+            for (std::size_t i = 0; i < m_state.particles.size(); ++i)
+                h[i * kWallSlots + kWallBaffle] = Vec3{};
+        }
+        m_baffle_closed = closed;
+    }
+
+    void advance(int64_t steps, StepCounters& c) override {
+        for (int64_t s = 0; s < steps; ++s) step(c);
+    }
+
+    Observation observe() const override {
+        const ParticleStore& p = m_state.particles;
+        const int64_t n = static_cast<int64_t>(p.size());
+        int64_t active = 0, in_funnel = 0, energy = 0;
+        Real near = 0, top = -1e300, fastest = 0;
+        const Real r_obs2 = m_params.observe_radius * m_params.observe_radius;
+        const Real unit = m_params.energy_unit;
+#pragma omp parallel for reduction(+ : active, in_funnel, energy) \
+    reduction(max : near, top, fastest) schedule(static)
+        for (int64_t i = 0; i < n; ++i) {
+            if (!p.active[i]) continue;
+            ++active;
+            if (!p.exited[i]) ++in_funnel;
+            const Real v2 = norm2(p.velocity[i]);
+            Real ke = 0.5 * p.mass[i] * v2;
+            if constexpr (FS::kFriction)
+                ke += 0.5 * sphere_inertia(p.mass[i], p.radius[i]) * norm2(p.omega[i]);
+            energy += std::llround(std::min(ke / unit, 1e15));  // exact integer sum
+            const Real speed = std::sqrt(v2);
+            fastest = std::max(fastest, speed);
+            if (norm2(p.position[i]) < r_obs2) near = std::max(near, speed);
+            top = std::max(top, p.position[i].z);
+        }
+        Observation o;
+        o.active = active;
+        o.in_funnel = in_funnel;
+        o.kinetic_energy = energy;
+        o.max_speed_near_orifice = near;
+        o.max_height = top;
+        o.max_speed = fastest;
+        return o;
+    }
+
+private:
+    void step(StepCounters& c) {
+        ParticleStore& p = m_state.particles;
+        const int64_t n = static_cast<int64_t>(p.size());
+        const SimParams& prm = m_params;
+        const Real dt = prm.dt;
+        int64_t exits = 0;
+        Real max_disp2 = 0;
+#pragma omp parallel for reduction(+ : exits) reduction(max : max_disp2) schedule(static)
+        for (int64_t i = 0; i < n; ++i) {
+            if (!p.active[i]) continue;
+            const Real inv_m = 1 / p.mass[i];
+            half_kick(p.velocity[i], p.force[i], inv_m, dt);
+            if constexpr (FS::kFriction)
+                half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
+            drift(p.position[i], p.velocity[i], dt);
+            const Real z = p.position[i].z;
+            if (!p.exited[i] && z < prm.exit_z) {
+                p.exited[i] = 1;
+                ++exits;
+            }
+            if (z < prm.removal_z) {
+                p.active[i] = 0;  // out of the simulation from this step on
+                continue;
+            }
+            max_disp2 = std::max(max_disp2, norm2(p.position[i] - m_reference[i]));
+        }
+        ++c.step;
+        if (exits > 0) {
+            c.exits += exits;
+            c.last_exit_step = c.step;
+        }
+        const Real half_skin = prm.skin / 2;
+        if (max_disp2 > half_skin * half_skin) {
+            const ContactRows old_rows = m_state.rows;
+            const std::vector<int32_t> old_of_new = p.compact(p.active);
+            rebuild(old_rows, old_of_new);
+            ++c.rebuilds;
+        }
+        compute_forces<FS>(prm, m_baffle_closed, p, m_state.rows);
+        const int64_t m = static_cast<int64_t>(p.size());
+#pragma omp parallel for schedule(static)
+        for (int64_t i = 0; i < m; ++i) {
+            if (!p.active[i]) continue;
+            half_kick(p.velocity[i], p.force[i], 1 / p.mass[i], dt);
+            if constexpr (FS::kFriction)
+                half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
+        }
+    }
+
+    void rebuild(const ContactRows& old_rows, const std::vector<int32_t>& old_of_new) {
+        ContactRows fresh;
+        build_contact_rows(m_state.particles, m_params.skin, m_params.max_radius, old_rows,
+                           old_of_new, FS::kFriction, fresh);
+        m_state.rows = std::move(fresh);
+        m_reference = m_state.particles.position;
+    }
+
+    SimParams m_params;
+    SimState m_state;
+    std::vector<Vec3> m_reference;  ///< positions at the last rebuild
+    bool m_baffle_closed = true;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_cpu_backend(const Features& features, const SimParams& params) {
+    return dispatch_features(features, [&](auto fs) -> std::unique_ptr<Backend> {
+        return std::make_unique<CpuBackend<decltype(fs)>>(params);
+    });
+}
+
+}  // namespace hopper

@@ -1,0 +1,26 @@
+#pragma once
+#include <string>
+
+#include "scene/scene.hpp"
+#include "sim/backend.hpp"
+#include "sim/replica_run.hpp"
+
+namespace hopper {
+
+/// A checkpoint holds everything needed to continue a replica bit for bit: every particle
+/// field (forces and torques included, since the next half kick uses them), the contact rows
+/// with their tangential histories keyed by partner id, the wall histories, the stage state
+/// and counters, and the scene text (the seed, the RNG key, is part of it). It is written to
+/// a temporary file and renamed, so a crash never leaves a half-written checkpoint behind.
+void write_checkpoint(const std::string& path, const SceneDesc& scene, const StageState& stage,
+                      const SimState& state);
+
+struct Checkpoint {
+    StageState stage;
+    SimState state;
+};
+
+/// Reads a checkpoint written for this scene; refuses one written for another scene.
+Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene);
+
+}  // namespace hopper

@@ -1,0 +1,158 @@
+#include "io/hdf5_handle.hpp"
+
+#include "core/error.hpp"
+
+namespace hopper {
+
+H5Handle::H5Handle(hid_t id, const char* what) : m_id(id) {
+    if (id < 0) throw RunError(std::string("HDF5 failed: ") + what);
+}
+
+H5Handle& H5Handle::operator=(H5Handle&& o) noexcept {
+    if (this != &o) {
+        this->~H5Handle();
+        m_id = o.m_id;
+        o.m_id = -1;
+    }
+    return *this;
+}
+
+H5Handle::~H5Handle() {
+    if (m_id < 0) return;
+    switch (H5Iget_type(m_id)) {
+        case H5I_FILE: H5Fclose(m_id); break;
+        case H5I_GROUP: H5Gclose(m_id); break;
+        case H5I_DATASET: H5Dclose(m_id); break;
+        case H5I_DATASPACE: H5Sclose(m_id); break;
+        case H5I_DATATYPE: H5Tclose(m_id); break;
+        case H5I_ATTR: H5Aclose(m_id); break;
+        case H5I_GENPROP_LST: H5Pclose(m_id); break;
+        default: break;
+    }
+    m_id = -1;
+}
+
+void h5_check(herr_t status, const std::string& what) {
+    if (status < 0) throw RunError("HDF5 failed: " + what);
+}
+
+H5Handle h5_create_file(const std::string& path) {
+    return H5Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                    ("cannot create " + path).c_str());
+}
+
+H5Handle h5_open_file(const std::string& path, bool writable) {
+    return H5Handle(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT),
+                    ("cannot open " + path).c_str());
+}
+
+bool h5_exists(hid_t parent, const std::string& name) {
+    return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+H5Handle h5_open_or_create_group(hid_t parent, const std::string& name) {
+    if (h5_exists(parent, name)) return H5Handle(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), name.c_str());
+    return H5Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                    name.c_str());
+}
+
+void h5_write_string_attribute(hid_t obj, const std::string& name, const std::string& value) {
+    if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+    H5Handle type(H5Tcopy(H5T_C_S1));
+    h5_check(H5Tset_size(type, value.size() + 1), name);
+    H5Handle space(H5Screate(H5S_SCALAR));
+    H5Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), name.c_str());
+    h5_check(H5Awrite(attr, type, value.c_str()), name);
+}
+
+std::string h5_read_string_attribute(hid_t obj, const std::string& name) {
+    H5Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), name.c_str());
+    H5Handle type(H5Aget_type(attr));
+    std::string buf(H5Tget_size(type), '\0');
+    h5_check(H5Aread(attr, type, buf.data()), name);
+    while (!buf.empty() && buf.back() == '\0') buf.pop_back();
+    return buf;
+}
+
+namespace {
+template <class T>
+void write_scalar_attribute(hid_t obj, const std::string& name, hid_t type, T value) {
+    if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+    H5Handle space(H5Screate(H5S_SCALAR));
+    H5Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), name.c_str());
+    h5_check(H5Awrite(attr, type, &value), name);
+}
+template <class T>
+T read_scalar_attribute(hid_t obj, const std::string& name, hid_t type) {
+    H5Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), name.c_str());
+    T value{};
+    h5_check(H5Aread(attr, type, &value), name);
+    return value;
+}
+
+template <class T>
+void write_array(hid_t parent, const std::string& name, hid_t type, const T* data, hsize_t rows,
+                 hsize_t cols) {
+    if (h5_exists(parent, name)) H5Ldelete(parent, name.c_str(), H5P_DEFAULT);
+    const hsize_t dims[2] = {rows, cols};
+    H5Handle space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr));
+    H5Handle set(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 name.c_str());
+    if (rows > 0) h5_check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+}
+
+template <class T>
+std::vector<T> read_array(hid_t parent, const std::string& name, hid_t type, hsize_t cols) {
+    H5Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), name.c_str());
+    H5Handle space(H5Dget_space(set));
+    const hssize_t count = H5Sget_simple_extent_npoints(space);
+    std::vector<T> out(static_cast<std::size_t>(count));
+    if (count > 0) h5_check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), name);
+    (void)cols;
+    return out;
+}
+}  // namespace
+
+void h5_write_attribute(hid_t obj, const std::string& name, int64_t value) {
+    write_scalar_attribute(obj, name, H5T_NATIVE_INT64, value);
+}
+void h5_write_attribute(hid_t obj, const std::string& name, double value) {
+    write_scalar_attribute(obj, name, H5T_NATIVE_DOUBLE, value);
+}
+int64_t h5_read_int_attribute(hid_t obj, const std::string& name) {
+    return read_scalar_attribute<int64_t>(obj, name, H5T_NATIVE_INT64);
+}
+double h5_read_double_attribute(hid_t obj, const std::string& name) {
+    return read_scalar_attribute<double>(obj, name, H5T_NATIVE_DOUBLE);
+}
+
+void h5_write(hid_t parent, const std::string& name, const std::vector<double>& v) {
+    write_array(parent, name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 1);
+}
+void h5_write(hid_t parent, const std::string& name, const std::vector<int64_t>& v) {
+    write_array(parent, name, H5T_NATIVE_INT64, v.data(), v.size(), 1);
+}
+void h5_write(hid_t parent, const std::string& name, const std::vector<uint8_t>& v) {
+    write_array(parent, name, H5T_NATIVE_UINT8, v.data(), v.size(), 1);
+}
+void h5_write(hid_t parent, const std::string& name, const std::vector<Vec3>& v) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    write_array(parent, name, H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(v.data()), v.size(), 3);
+}
+std::vector<double> h5_read_doubles(hid_t parent, const std::string& name) {
+    return read_array<double>(parent, name, H5T_NATIVE_DOUBLE, 1);
+}
+std::vector<int64_t> h5_read_ints(hid_t parent, const std::string& name) {
+    return read_array<int64_t>(parent, name, H5T_NATIVE_INT64, 1);
+}
+std::vector<uint8_t> h5_read_bytes(hid_t parent, const std::string& name) {
+    return read_array<uint8_t>(parent, name, H5T_NATIVE_UINT8, 1);
+}
+std::vector<Vec3> h5_read_vec3(hid_t parent, const std::string& name) {
+    const std::vector<double> flat = read_array<double>(parent, name, H5T_NATIVE_DOUBLE, 3);
+    std::vector<Vec3> out(flat.size() / 3);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
+    return out;
+}
+
+}  // namespace hopper

@@ -1,0 +1,33 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "io/hdf5_handle.hpp"
+#include "model/features.hpp"
+#include "scene/scene.hpp"
+#include "sim/replica_result.hpp"
+
+namespace hopper {
+
+/// The HDF5 results file of a run: a table /results with one row per replica (a compound
+/// dataset, read in h5py as a structured array), the scene text and the derived feature set
+/// as attributes of the root, and optional snapshots under /snapshots (SnapshotWriter).
+/// Each row is flushed to disk as soon as it is appended.
+class ResultsFile {
+public:
+    /// Creates the file (or, with `reopen`, opens an existing one of the same scene).
+    ResultsFile(const std::string& path, const SceneDesc& scene, const Features& features,
+                bool reopen = false);
+    void append(const ReplicaResult& row);
+    hid_t handle() const { return m_file.get(); }
+    const std::string& path() const { return m_path; }
+
+    /// Reads the rows back (tests, tools).
+    static std::vector<ReplicaResult> read_rows(const std::string& path);
+
+private:
+    std::string m_path;
+    H5Handle m_file;
+};
+
+}  // namespace hopper

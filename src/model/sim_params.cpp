@@ -1,0 +1,34 @@
+#include "model/sim_params.hpp"
+
+#include <algorithm>
+
+#include "scene/funnel_shape.hpp"
+
+namespace hopper {
+
+SimParams make_sim_params(const SceneDesc& s) {
+    SimParams p;
+    p.dt = s.time_step;
+    p.gravity = {0, 0, -s.gravity};
+    p.funnel = funnel_geometry(s);
+    const MaterialDesc& a = s.particle;
+    const MaterialDesc& w = s.wall;
+    p.particle_particle = make_pair_material(a.young_modulus, a.poisson_ratio, a.young_modulus,
+                                             a.poisson_ratio, a.restitution, a.friction,
+                                             s.clamp_tensile);
+    p.particle_wall = make_pair_material(a.young_modulus, a.poisson_ratio, w.young_modulus,
+                                         w.poisson_ratio, w.restitution, w.friction,
+                                         s.clamp_tensile);
+    p.skin = s.neighbor_skin;
+    p.max_radius = s.radius();
+    p.exit_z = -s.exit_depth;
+    p.removal_z = -s.removal_depth;
+    p.observe_radius = s.clog_region * s.orifice_diameter;
+    // a millionth of the settle threshold (or of the default one when it is 0): sums of
+    // thousands of particles at metres per second stay far below int64 overflow
+    const Real reference = std::max(s.settle_kinetic_energy, 0.5 * s.particle_mass() * 1e-6);
+    p.energy_unit = reference * 1e-6;
+    return p;
+}
+
+}  // namespace hopper

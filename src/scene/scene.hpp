@@ -1,0 +1,93 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace hopper {
+
+/// How the particles enter the funnel.
+enum class PourMode {
+    Layers,   ///< the study's procedure: random non-overlapping layers on the insertion plane
+    Lattice,  ///< a jittered loose lattice filling the funnel (fast pile for tests and benches)
+    Given,    ///< an explicit list of particles (verification scenes)
+};
+
+/// One explicitly given particle (PourMode::Given).
+struct GivenParticle {
+    Vec3 position, velocity, angular_velocity;
+    int line = 0;  ///< scene-file line, for error messages
+};
+
+/// Elastic and contact properties of one material.
+struct MaterialDesc {
+    Real young_modulus = 70e9;  ///< E [Pa]
+    Real poisson_ratio = 0.25;  ///< nu [-]
+    Real friction = 0.2;        ///< mu with the particles [-]
+    Real restitution = 0.8;     ///< e with the particles [-]
+};
+
+/// A validated scene, all lengths in metres and times in seconds. Produced by load_scene();
+/// the format is documented in input/SCHEMA.md.
+struct SceneDesc {
+    std::string path;  ///< file it came from
+    std::string text;  ///< the file's text, stored with the results
+
+    // particles
+    int64_t count = 0;
+    Real diameter = 1e-3;
+    Real density = 2500;
+    MaterialDesc particle;
+    MaterialDesc wall;  ///< defaults to the particle material
+    bool clamp_tensile = false;
+
+    // funnel
+    Real funnel_diameter = 15e-3;   ///< D0
+    Real orifice_diameter = 3e-3;   ///< D
+    Real cone_angle_deg = 0;        ///< theta from the horizontal; 0 = flat bottom
+
+    Real gravity = 9.81;  ///< along -z [m/s^2]
+    Real time_step = 5e-7;
+    Real neighbor_skin = 1e-4;
+
+    // stages: pour is always run; settle and discharge may be left out
+    bool run_settle = true;
+    bool run_discharge = true;
+
+    // pour
+    PourMode pour_mode = PourMode::Layers;
+    Real pour_height = 40e-3;        ///< insertion plane (Layers) / fill top (Lattice) [m]
+    Real pour_speed = 0.5;           ///< mean downward initial speed [m/s]
+    Real pour_speed_spread = 0.05;   ///< amplitude of the random velocity components [m/s]
+    uint64_t seed = 1;
+    std::vector<GivenParticle> given;
+
+    // settle
+    Real settle_kinetic_energy = 0;  ///< threshold per particle [J]; 0 = derived default
+    Real settle_max_time = 2.0;      ///< settle time limit [s]
+
+    // discharge
+    Real exit_depth = 1e-3;      ///< a particle is out when its centre is this far below z = 0
+    Real removal_depth = 5e-3;   ///< removed this far below z = 0
+    Real clog_window = 0.3;      ///< no exit for this long ... [s]
+    Real clog_speed = 5e-3;      ///< ... and every particle near the orifice slower than this
+    Real clog_region = 3;        ///< "near": within this many orifice diameters of its centre
+    Real discharge_time_limit = 5.0;  ///< censored after this long without a clog [s]
+
+    // output and bookkeeping
+    int64_t check_every = 200;     ///< steps between stage checks
+    int64_t snapshot_every = 0;    ///< steps between snapshots; 0 = none
+
+    Real radius() const { return diameter / 2; }
+    Real particle_mass() const;
+    bool has_cone() const { return cone_angle_deg > 0; }
+};
+
+/// Reads, checks and converts a scene file. Throws SceneError (file:line, what is wrong and
+/// what to do) on unknown keys, wrong types and impossible values.
+SceneDesc load_scene(const std::string& path);
+/// Same, from text (path used in messages only).
+SceneDesc parse_scene(const std::string& text, const std::string& path);
+
+}  // namespace hopper

@@ -1,0 +1,269 @@
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "model/timestep_analysis.hpp"
+#include "scene/funnel_shape.hpp"
+#include "scene/scene.hpp"
+#include "scene/yaml_reader.hpp"
+
+namespace hopper {
+
+Real SceneDesc::particle_mass() const {
+    return density * (4.0 / 3.0) * M_PI * radius() * radius() * radius();
+}
+
+namespace {
+
+void require(bool ok, YamlSection& sec, const std::string& key, const std::string& message) {
+    if (!ok) sec.fail(key, message);
+}
+
+MaterialDesc read_material(YamlSection& sec, const MaterialDesc& fallback) {
+    MaterialDesc m;
+    m.young_modulus = sec.number("young_modulus", fallback.young_modulus);
+    m.poisson_ratio = sec.number("poisson_ratio", fallback.poisson_ratio);
+    m.friction = sec.number("friction", fallback.friction);
+    m.restitution = sec.number("restitution", fallback.restitution);
+    require(m.young_modulus > 0, sec, "young_modulus", "must be positive (in Pa, e.g. 70e9)");
+    require(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5, sec, "poisson_ratio",
+            "must lie in [0, 0.5)");
+    require(m.friction >= 0, sec, "friction", "must be >= 0 (0 = frictionless)");
+    require(m.restitution > 0 && m.restitution <= 1, sec, "restitution",
+            "must lie in (0, 1] (1 = elastic)");
+    return m;
+}
+
+void read_given_particles(YamlSection& pour, SceneDesc& s) {
+    YAML::Node list = pour.raw("particles");
+    if (!list) pour.fail("particles", "mode 'given' needs a 'particles' list");
+    if (!list.IsSequence()) pour.fail("particles", "expected a list of {position, velocity}");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        YamlSection item(list[k], pour.file(), fmt::format("pour.particles[{}]", k), s.diameter);
+        GivenParticle p;
+        p.line = item.line();
+        if (!item.has("position")) item.fail("position", "each particle needs a position [x, y, z]");
+        p.position = {0, 0, 0};
+        // positions accept lengths with units, one per component
+        YAML::Node pos = item.raw("position");
+        if (!pos.IsSequence() || pos.size() != 3) item.fail("position", "expected [x, y, z]");
+        Real c[3];
+        for (int a = 0; a < 3; ++a) {
+            try {
+                c[a] = parse_length(pos[a].Scalar(), s.diameter);
+            } catch (const std::invalid_argument& e) {
+                item.fail("position", e.what());
+            }
+        }
+        p.position = {c[0], c[1], c[2]};
+        p.velocity = item.vector3("velocity", {});
+        p.angular_velocity = item.vector3("angular_velocity", {});
+        item.reject_unknown_keys();
+        s.given.push_back(p);
+    }
+}
+
+void check_given_particles(const SceneDesc& s, const FunnelShape& shape) {
+    const Real r = s.radius();
+    for (std::size_t i = 0; i < s.given.size(); ++i) {
+        const GivenParticle& p = s.given[i];
+        if (!shape.contains(p.position, r))
+            throw SceneError(s.path, p.line,
+                             fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m is not inside "
+                                         "the funnel (it overlaps or crosses a wall)",
+                                         i, p.position.x, p.position.y, p.position.z));
+        for (std::size_t j = 0; j < i; ++j) {
+            const Real dist = norm(p.position - s.given[j].position);
+            if (dist < 2 * r)
+                throw SceneError(
+                    s.path, p.line,
+                    fmt::format("particle {} overlaps particle {} (line {}): centres {:.3e} m "
+                                "apart, less than a diameter {:.3e} m; move one of them",
+                                i, j, s.given[j].line, dist, 2 * r));
+        }
+    }
+}
+
+}  // namespace
+
+SceneDesc parse_scene(const std::string& text, const std::string& path) {
+    YAML::Node root;
+    try {
+        root = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+        throw SceneError(path, e.mark.line + 1, "not valid YAML: " + e.msg);
+    }
+    SceneDesc s;
+    s.path = path;
+    s.text = text;
+    if (!root.IsMap()) throw SceneError(path, 1, "a scene file must be a YAML mapping");
+    YamlSection top(root, path, "", s.diameter);
+
+    // particles first: the diameter is the unit of "<x> d" lengths everywhere else
+    YamlSection particles = top.section("particles");
+    s.count = particles.integer("count", -1);
+    s.diameter = particles.length("diameter", s.diameter);
+    require(s.diameter > 0, particles, "diameter", "must be positive (in metres, e.g. 1e-3)");
+    particles.set_diameter(s.diameter);
+    top.set_diameter(s.diameter);
+    s.density = particles.number("density", s.density);
+    require(s.density > 0, particles, "density", "must be positive (kg/m^3)");
+    s.particle = read_material(particles, MaterialDesc{});
+    particles.reject_unknown_keys();
+    YamlSection walls = top.section("walls");
+    s.wall = read_material(walls, s.particle);
+    walls.reject_unknown_keys();
+    YamlSection contact = top.section("contact");
+    s.clamp_tensile = contact.boolean("clamp_tensile", false);
+    contact.reject_unknown_keys();
+
+    YamlSection funnel = top.section("funnel");
+    funnel.set_diameter(s.diameter);
+    s.funnel_diameter = funnel.length("diameter", 15 * s.diameter);
+    s.orifice_diameter = funnel.length("orifice_diameter", 3 * s.diameter);
+    s.cone_angle_deg = funnel.number("cone_angle", 0);
+    funnel.reject_unknown_keys();
+    require(s.funnel_diameter > 0, funnel, "diameter", "must be positive");
+    require(s.orifice_diameter > 0, funnel, "orifice_diameter", "must be positive");
+    require(s.orifice_diameter < s.funnel_diameter, funnel, "orifice_diameter",
+            fmt::format("the orifice ({:.4g} m) is not narrower than the funnel ({:.4g} m); make "
+                        "it smaller than funnel.diameter",
+                        s.orifice_diameter, s.funnel_diameter));
+    require(s.orifice_diameter > s.diameter, funnel, "orifice_diameter",
+            fmt::format("the orifice ({:.4g} m) is not wider than a particle ({:.4g} m): nothing "
+                        "can flow out",
+                        s.orifice_diameter, s.diameter));
+    require(s.funnel_diameter > 2 * s.diameter, funnel, "diameter",
+            "the funnel must be wider than two particle diameters");
+    require(s.cone_angle_deg >= 0 && s.cone_angle_deg < 90, funnel, "cone_angle",
+            "must lie in [0, 90) degrees from the horizontal (0 = flat bottom)");
+
+    s.gravity = top.number("gravity", s.gravity);
+    require(s.gravity >= 0, top, "gravity", "must be >= 0 (it acts along -z)");
+    s.time_step = top.number("time_step", s.time_step);
+    require(s.time_step > 0, top, "time_step", "must be positive (seconds)");
+    s.neighbor_skin = top.length("neighbor_skin", 0.1 * s.diameter);
+    require(s.neighbor_skin > 0 && s.neighbor_skin <= s.diameter, top, "neighbor_skin",
+            "must lie in (0, d]; 0.1 d is a good value");
+
+    const auto stages = top.text_list("stages", {"pour", "settle", "discharge"});
+    s.run_settle = s.run_discharge = false;
+    if (stages.empty() || stages.front() != "pour")
+        top.fail("stages", "the first stage must be 'pour'");
+    const char* order[] = {"pour", "settle", "discharge"};
+    std::size_t next = 0;
+    for (const auto& st : stages) {
+        while (next < 3 && st != order[next]) ++next;
+        if (next == 3)
+            top.fail("stages", "'" + st + "' is not a stage or out of order; stages are, in "
+                               "order: pour, settle, discharge");
+        if (st == "settle") s.run_settle = true;
+        if (st == "discharge") s.run_discharge = true;
+        ++next;
+    }
+
+    YamlSection pour = top.section("pour");
+    const std::string mode = pour.text("mode", "layers");
+    if (mode == "layers") s.pour_mode = PourMode::Layers;
+    else if (mode == "lattice") s.pour_mode = PourMode::Lattice;
+    else if (mode == "given") s.pour_mode = PourMode::Given;
+    else pour.fail("mode", "'" + mode + "' is not a pour mode: use layers, lattice or given");
+    s.pour_height = pour.length("height", 40 * s.diameter);
+    s.pour_speed = pour.number("speed", s.pour_speed);
+    s.pour_speed_spread = pour.number("speed_spread", s.pour_speed_spread);
+    const int64_t seed = pour.integer("seed", 1);
+    require(seed >= 0, pour, "seed", "must be >= 0");
+    s.seed = static_cast<uint64_t>(seed);
+    require(s.pour_speed >= 0, pour, "speed", "must be >= 0 (downward speed, m/s)");
+    require(s.pour_speed_spread >= 0, pour, "speed_spread", "must be >= 0 (m/s)");
+    if (s.pour_mode == PourMode::Given) read_given_particles(pour, s);
+    pour.reject_unknown_keys();
+
+    YamlSection settle = top.section("settle");
+    s.settle_kinetic_energy = settle.number("kinetic_energy", -1);
+    s.settle_max_time = settle.number("max_time", s.settle_max_time);
+    settle.reject_unknown_keys();
+    if (s.settle_kinetic_energy < 0)  // default: mean speed 1 mm/s, ~1 % of sqrt(g d)
+        s.settle_kinetic_energy = 0.5 * s.particle_mass() * 1e-6;
+    require(s.settle_max_time > 0, settle, "max_time", "must be positive (seconds)");
+
+    YamlSection dis = top.section("discharge");
+    s.exit_depth = dis.length("exit_depth", 1 * s.diameter);
+    s.removal_depth = dis.length("removal_depth", 5 * s.diameter);
+    s.clog_window = dis.number("clog_window", s.clog_window);
+    s.clog_speed = dis.number("clog_speed", s.clog_speed);
+    s.clog_region = dis.number("clog_region", s.clog_region);
+    s.discharge_time_limit = dis.number("time_limit", s.discharge_time_limit);
+    dis.reject_unknown_keys();
+    require(s.exit_depth > 0, dis, "exit_depth", "must be positive");
+    require(s.removal_depth > s.exit_depth + s.diameter, dis, "removal_depth",
+            "must exceed exit_depth by more than a diameter, so a particle is counted before "
+            "it is removed");
+    require(s.clog_window > 0, dis, "clog_window", "must be positive (seconds)");
+    require(s.clog_speed > 0, dis, "clog_speed", "must be positive (m/s)");
+    require(s.clog_region > 0, dis, "clog_region", "must be positive (orifice diameters)");
+    require(s.discharge_time_limit > s.clog_window, dis, "time_limit",
+            "must be longer than the clog window");
+
+    YamlSection out = top.section("output");
+    s.check_every = out.integer("check_every", s.check_every);
+    s.snapshot_every = out.integer("snapshot_every", 0);
+    out.reject_unknown_keys();
+    require(s.check_every >= 1, out, "check_every", "must be >= 1 step");
+    require(s.snapshot_every >= 0, out, "snapshot_every", "must be >= 0 (0 = no snapshots)");
+    if (s.snapshot_every % s.check_every != 0)
+        out.fail("snapshot_every", fmt::format("must be a multiple of check_every ({})",
+                                               s.check_every));
+    top.reject_unknown_keys();
+
+    // cross-checks between sections
+    const FunnelShape shape = funnel_shape(s);
+    if (s.pour_mode == PourMode::Given) {
+        if (s.count >= 0 && s.count != static_cast<int64_t>(s.given.size()))
+            particles.fail("count", fmt::format("is {} but pour.particles lists {}; drop count or "
+                                                "make them agree",
+                                                s.count, s.given.size()));
+        s.count = static_cast<int64_t>(s.given.size());
+        if (s.count == 0) pour.fail("particles", "the list is empty");
+        check_given_particles(s, shape);
+    } else {
+        require(s.count > 0, particles, "count", "must be a positive number of particles");
+        require(s.pour_height >= shape.cone_top_z + s.diameter, pour, "height",
+                fmt::format("the insertion plane ({:.4g} m) must lie at least a diameter above "
+                            "the cone top ({:.4g} m)",
+                            s.pour_height, shape.cone_top_z));
+        const double capacity = shape.capacity(s.pour_height, s.radius(), s.pour_mode);
+        if (static_cast<double>(s.count) > capacity)
+            particles.fail("count",
+                           fmt::format("{} particles cannot fit below the insertion plane at "
+                                       "{:.4g} m (room for about {:.0f}); raise pour.height or "
+                                       "lower the count",
+                                       s.count, s.pour_height, capacity));
+    }
+
+    const TimestepAnalysis ts = analyse_timestep(s);
+    if (ts.unstable())
+        top.fail("time_step",
+                 fmt::format("{:.3e} s cannot be stable for this material: the velocity-Verlet "
+                             "limit at the expected impact speed {:.2f} m/s is {:.3e} s and a "
+                             "collision lasts {:.1f} steps (need >= {:.0f}); use at most {:.3e} s",
+                             s.time_step, ts.impact_speed, ts.stability_limit,
+                             ts.steps_per_collision, TimestepAnalysis::kMinStepsPerCollision,
+                             std::min(ts.stability_limit,
+                                      std::min(ts.contact_time_pp, ts.contact_time_pw) /
+                                          TimestepAnalysis::kMinStepsPerCollision)));
+    return s;
+}
+
+SceneDesc load_scene(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw SceneError(path, 0, "cannot open the scene file");
+    std::stringstream buf;
+    buf << in.rdbuf();
+    return parse_scene(buf.str(), path);
+}
+
+}  // namespace hopper

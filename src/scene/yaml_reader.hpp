@@ -1,0 +1,58 @@
+#pragma once
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace hopper {
+
+/// Reads one YAML mapping of a scene file, remembering which keys were read so that any key
+/// left over is reported as unknown (with the list of keys that section accepts). Every
+/// error names file:line. Lengths are a number in metres or a string "<x> d" (particle
+/// diameters), "<x> mm" or "<x> m".
+class YamlSection {
+public:
+    YamlSection(YAML::Node node, std::string file, std::string name, Real diameter);
+
+    bool has(const std::string& key) const;
+    int line_of(const std::string& key) const;
+    int line() const { return m_node.Mark().line + 1; }
+
+    Real number(const std::string& key, Real fallback);
+    Real length(const std::string& key, Real fallback);
+    int64_t integer(const std::string& key, int64_t fallback);
+    bool boolean(const std::string& key, bool fallback);
+    std::string text(const std::string& key, const std::string& fallback);
+    std::vector<std::string> text_list(const std::string& key,
+                                       const std::vector<std::string>& fallback);
+    Vec3 vector3(const std::string& key, Vec3 fallback);
+    YAML::Node raw(const std::string& key);
+    YamlSection section(const std::string& key);
+
+    /// Fails on keys that no getter asked for.
+    void reject_unknown_keys() const;
+    /// Throws SceneError at the line of key (or of the section when key is absent).
+    [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+
+    const std::string& file() const { return m_file; }
+    void set_diameter(Real d) { m_diameter = d; }
+
+private:
+    std::string full_key(const std::string& key) const;
+    YAML::Node scalar(const std::string& key);
+
+    YAML::Node m_node;
+    std::string m_file, m_name;
+    Real m_diameter;
+    std::set<std::string> m_known;
+};
+
+/// Converts "3 d", "2.5 mm", "0.01 m" or "0.01" into metres; throws std::invalid_argument.
+Real parse_length(const std::string& text, Real diameter);
+
+}  // namespace hopper

@@ -1,0 +1,106 @@
+#include "sim/pour.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+
+namespace hopper {
+
+namespace {
+constexpr Real kGapDiameters = 0.02;  // clearance between inserted particles and walls
+}
+
+Pourer::Pourer(const SceneDesc& scene, uint32_t replica)
+    : m_scene(scene), m_shape(funnel_shape(scene)), m_replica(replica),
+      m_mass(scene.particle_mass()) {}
+
+Vec3 Pourer::random_velocity(int64_t pid) const {
+    const Uniform4 u = random_uniform4(m_scene.seed, m_replica, static_cast<uint32_t>(pid),
+                                       RngPurpose::InsertVelocity, 0);
+    const Real s = m_scene.pour_speed_spread;
+    return {s * (2 * u.u[0] - 1), s * (2 * u.u[1] - 1), -m_scene.pour_speed + s * (2 * u.u[2] - 1)};
+}
+
+void Pourer::append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w) {
+    store.append(m_inserted, x, v, w, m_scene.radius(), m_mass, {0, 0, -m_scene.gravity});
+    ++m_inserted;
+}
+
+int64_t Pourer::insert(ParticleStore& store, Real highest) {
+    if (done()) return 0;
+    switch (m_scene.pour_mode) {
+        case PourMode::Given: return insert_given(store);
+        case PourMode::Lattice: return insert_lattice(store);
+        case PourMode::Layers: break;
+    }
+    const Real clearance = m_scene.diameter * (1 + 2 * kGapDiameters);
+    if (highest > m_scene.pour_height - clearance) return 0;  // previous layer still in the way
+    return insert_layer(store);
+}
+
+int64_t Pourer::insert_layer(ParticleStore& store) {
+    const Real r = m_scene.radius();
+    const Real gap = kGapDiameters * m_scene.diameter;
+    const Real disc = m_shape.cylinder_radius - r - gap;
+    const Real min_dist2 = (2 * r + gap) * (2 * r + gap);
+    std::vector<Vec3> placed;
+    const int64_t first = m_inserted;
+    while (!done()) {
+        bool found = false;
+        Vec3 x{};
+        for (int attempt = 0; attempt < kMaxAttempts && !found; ++attempt) {
+            const Uniform4 u = random_uniform4(m_scene.seed, m_replica,
+                                               static_cast<uint32_t>(m_inserted),
+                                               RngPurpose::InsertPosition, attempt);
+            const Real rho = disc * std::sqrt(u.u[0]), phi = 2 * M_PI * u.u[1];
+            x = {rho * std::cos(phi), rho * std::sin(phi), m_scene.pour_height};
+            found = true;
+            for (const Vec3& q : placed)
+                if (norm2(q - x) < min_dist2) {
+                    found = false;
+                    break;
+                }
+        }
+        if (!found) break;  // layer full: this particle leads the next layer
+        placed.push_back(x);
+        append(store, x, random_velocity(m_inserted), {});
+    }
+    return m_inserted - first;
+}
+
+int64_t Pourer::insert_lattice(ParticleStore& store) {
+    const Real r = m_scene.radius();
+    const Real a = kLatticeSpacing * m_scene.diameter;
+    const Real jitter = 0.2 * (a - m_scene.diameter);
+    const Real margin = r * (1 + kGapDiameters) + jitter;
+    const int half = static_cast<int>(std::ceil(m_shape.cylinder_radius / a));
+    const int64_t first = m_inserted;
+    for (Real z = margin; !done(); z += a) {
+        if (z > m_scene.pour_height)
+            throw RunError("the lattice fill ran out of room below pour.height; raise it");
+        for (int iy = -half; iy <= half && !done(); ++iy)
+            for (int ix = -half; ix <= half && !done(); ++ix) {
+                const Vec3 site{ix * a, iy * a, z};
+                if (!m_shape.contains(site, margin) || site.z < margin) continue;
+                const Uniform4 u = random_uniform4(m_scene.seed, m_replica,
+                                                   static_cast<uint32_t>(m_inserted),
+                                                   RngPurpose::InsertPosition, 0);
+                const Vec3 x = site + Vec3{jitter * (2 * u.u[0] - 1), jitter * (2 * u.u[1] - 1),
+                                           jitter * (2 * u.u[2] - 1)};
+                Vec3 v = random_velocity(m_inserted);
+                v.z += m_scene.pour_speed;  // a lattice starts in place: random part only
+                append(store, x, v, {});
+            }
+    }
+    return m_inserted - first;
+}
+
+int64_t Pourer::insert_given(ParticleStore& store) {
+    const int64_t first = m_inserted;
+    for (const GivenParticle& p : m_scene.given) append(store, p.position, p.velocity, p.angular_velocity);
+    return m_inserted - first;
+}
+
+}  // namespace hopper

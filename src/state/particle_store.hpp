@@ -1,0 +1,43 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+#include "physics/walls.hpp"
+
+namespace hopper {
+
+/// Particles as structure of arrays, ordered by id (insertion order; removal keeps the order).
+/// Rotation fields and wall histories are empty when the scene has no friction.
+struct ParticleStore {
+    std::vector<int64_t> id;
+    std::vector<Vec3> position, velocity, force;
+    std::vector<Vec3> omega, torque;          ///< only with friction
+    std::vector<Real> radius, mass;
+    std::vector<uint8_t> active;   ///< 0 once removed below the outlet (dropped at the next rebuild)
+    std::vector<uint8_t> exited;   ///< 1 once counted as out of the orifice
+    std::vector<Vec3> wall_history;  ///< kWallSlots per particle, only with friction
+
+    bool rotation = true;
+
+    std::size_t size() const { return id.size(); }
+    void reserve(std::size_t n);
+    /// Appends a particle at rest in all wall contacts; force starts as its weight.
+    void append(int64_t pid, Vec3 x, Vec3 v, Vec3 w, Real r, Real m, Vec3 gravity);
+    /// Keeps the particles with keep[i] != 0, in order; returns new -> old index map.
+    std::vector<int32_t> compact(const std::vector<uint8_t>& keep);
+};
+
+/// Per-particle contact rows (CSR): partners within the cutoff, sorted by partner id, with the
+/// pair's tangential history in canonical orientation (lower id first), only with friction.
+struct ContactRows {
+    std::vector<int64_t> row_start{0};  ///< size N + 1
+    std::vector<int32_t> partner;       ///< partner index in the store
+    std::vector<int64_t> partner_id;    ///< partner id (the history key across rebuilds)
+    std::vector<Vec3> history;          ///< tangential displacement xi [m], only with friction
+
+    std::size_t rows() const { return row_start.size() - 1; }
+    void clear() { row_start.assign(1, 0); partner.clear(); partner_id.clear(); history.clear(); }
+};
+
+}  // namespace hopper

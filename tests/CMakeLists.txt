@@ -1,0 +1,31 @@
+# Unit tests (physics functions on the host), validation (physics through the engine against
+# analytic values), e2e (whole runs, determinism, restart, CLI). Slow checks carry the label
+# "slow"; CI runs everything.
+add_library(hopper_test_support INTERFACE)
+target_include_directories(hopper_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hopper_test_support INTERFACE hopper_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hopper_test_support INTERFACE
+  HOPPER_EXE="$<TARGET_FILE:hopper>"
+  HOPPER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+include(GoogleTest)
+function(hopper_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE hopper_test_support)
+  add_dependencies(${name} hopper)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABEL}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+hopper_test(unit_tests LABEL unit SOURCES
+  unit/test_hertz_mindlin.cpp
+  unit/test_tangential_history.cpp
+  unit/test_walls.cpp
+  unit/test_rng.cpp
+  unit/test_scene.cpp)
+hopper_test(validation_tests LABEL validation SOURCES
+  validation/test_impacts.cpp
+  validation/test_energy.cpp)
+hopper_test(e2e_tests LABEL e2e SOURCES
+  e2e/test_hopper_run.cpp
+  e2e/test_cli.cpp)

@@ -1,0 +1,41 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "model/features.hpp"
+#include "model/sim_params.hpp"
+#include "scene/scene.hpp"
+#include "sim/backend.hpp"
+#include "sim/pour.hpp"
+
+namespace hopper::test {
+
+/// A scene from YAML text (parsed and validated like a file).
+inline SceneDesc scene(const std::string& yaml) { return parse_scene(yaml, "<test>"); }
+
+/// A backend loaded with the scene's initial particles (Given or Lattice mode).
+struct Engine {
+    SceneDesc scene;
+    SimParams params;
+    std::unique_ptr<Backend> backend;
+    StepCounters counters;
+
+    explicit Engine(const SceneDesc& s, bool baffle_closed = true)
+        : scene(s), params(make_sim_params(s)),
+          backend(make_cpu_backend(derive_features(s), params)) {
+        SimState state;
+        state.particles.rotation = derive_features(s).friction;
+        Pourer pourer(scene, 0);
+        pourer.insert(state.particles, -1e300);
+        backend->load(state);
+        backend->set_baffle(baffle_closed);
+    }
+    void advance(int64_t steps) { backend->advance(steps, counters); }
+    SimState state() const {
+        SimState s;
+        backend->store(s);
+        return s;
+    }
+};
+
+}  // namespace hopper::test

@@ -1,0 +1,112 @@
+// Scene loading: lengths with units, defaults, and every kind of bad input with file:line.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/error.hpp"
+#include "model/timestep_analysis.hpp"
+#include "scene/scene.hpp"
+
+using namespace hopper;
+
+namespace {
+const std::string kBase = R"(particles:
+  count: 300
+  diameter: 1.0e-3
+funnel:
+  diameter: 10 d
+  orifice_diameter: 3 d
+pour:
+  height: 25 d
+)";
+
+/// Expects parse_scene to fail at `line` with a message containing `what`.
+void expect_error(const std::string& yaml, int line, const std::string& what) {
+    try {
+        parse_scene(yaml, "bad.yaml");
+        FAIL() << "accepted a scene that should fail with '" << what << "'";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(e.line(), line) << e.what();
+        EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("bad.yaml:" + std::to_string(line)), std::string::npos);
+    }
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+    const auto pos = s.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    return s.replace(pos, from.size(), to);
+}
+}  // namespace
+
+TEST(Scene, LengthsInMetresMillimetresAndDiameters) {
+    const SceneDesc s = parse_scene(replace(kBase, "orifice_diameter: 3 d", "orifice_diameter: 3.5 mm"), "t");
+    EXPECT_DOUBLE_EQ(s.funnel_diameter, 10e-3);
+    EXPECT_DOUBLE_EQ(s.orifice_diameter, 3.5e-3);
+    EXPECT_DOUBLE_EQ(s.pour_height, 25e-3);
+    EXPECT_EQ(s.count, 300);
+    EXPECT_DOUBLE_EQ(s.wall.young_modulus, s.particle.young_modulus);  // walls default to particles
+}
+
+TEST(Scene, StudyTimeStepRunsAndIsAboutOneRayleighTime) {
+    const SceneDesc s = load_scene(HOPPER_SOURCE_DIR "/input/flat_D3.yaml");
+    const TimestepAnalysis a = analyse_timestep(s);
+    EXPECT_FALSE(a.unstable());
+    EXPECT_TRUE(a.coarse());                             // 5-12 steps per collision
+    EXPECT_NEAR(a.rayleigh_time, 5.116e-7, 0.001e-7);    // physics.md 7.1
+    EXPECT_NEAR(s.time_step / a.rayleigh_time, 0.977, 0.001);
+}
+
+TEST(Scene, UnknownKeyNamesTheKeyAndTheAcceptedOnes) {
+    expect_error(kBase + "gravty: 9.81\n", 9, "unknown key 'gravty'");
+    expect_error(replace(kBase, "  diameter: 10 d", "  diameter: 10 d\n  diamter: 3"), 6, "unknown key 'funnel.diamter'");
+}
+
+TEST(Scene, NegativeRadiusOrDiameter) {
+    expect_error(replace(kBase, "diameter: 1.0e-3", "diameter: -1.0e-3"), 3, "particles.diameter: must be positive");
+}
+
+TEST(Scene, OrificeWiderThanTheFunnel) {
+    expect_error(replace(kBase, "orifice_diameter: 3 d", "orifice_diameter: 12 d"), 6, "not narrower than the funnel");
+}
+
+TEST(Scene, OrificeNarrowerThanAParticle) {
+    expect_error(replace(kBase, "orifice_diameter: 3 d", "orifice_diameter: 0.5 d"), 6, "nothing can flow out");
+}
+
+TEST(Scene, TooManyParticlesToFit) {
+    expect_error(replace(kBase, "count: 300", "count: 300000"), 2, "cannot fit below the insertion plane");
+}
+
+TEST(Scene, TimeStepAboveTheStabilityLimitIsRefusedWithTheLimit) {
+    expect_error(kBase + "time_step: 5.0e-6\n", 9, "cannot be stable");
+    expect_error(kBase + "time_step: 5.0e-6\n", 9, "use at most");
+}
+
+TEST(Scene, OverlappingGivenParticles) {
+    const std::string given = replace(kBase, "pour:\n  height: 25 d\n",
+                                      "pour:\n  mode: given\n  particles:\n"
+                                      "    - {position: [0, 0, 5 d]}\n"
+                                      "    - {position: [0.3 d, 0, 5 d]}\n");
+    expect_error(replace(given, "  count: 300\n", ""), 10, "overlaps particle 0");
+    const std::string same = replace(given, "[0.3 d, 0, 5 d]", "[0, 0, 5 d]");
+    expect_error(replace(same, "  count: 300\n", ""), 10, "overlaps particle 0");
+}
+
+TEST(Scene, GivenParticleOutsideTheFunnel) {
+    const std::string given = replace(kBase, "pour:\n  height: 25 d\n",
+                                      "pour:\n  mode: given\n  particles:\n"
+                                      "    - {position: [4.8 d, 0, 5 d]}\n");
+    expect_error(replace(given, "  count: 300\n", ""), 9, "not inside the funnel");
+}
+
+TEST(Scene, WrongTypesAndRanges) {
+    expect_error(replace(kBase, "count: 300", "count: many"), 2, "not a whole number");
+    expect_error(kBase + "walls:\n  restitution: 1.5\n", 10, "walls.restitution: must lie in (0, 1]");
+    expect_error(kBase + "walls:\n  poisson_ratio: 0.7\n", 10, "must lie in [0, 0.5)");
+    expect_error(replace(kBase, "orifice_diameter: 3 d", "orifice_diameter: 3 furlongs"), 6, "is not a length");
+    expect_error(kBase + "stages: [settle, pour]\n", 9, "first stage must be 'pour'");
+    expect_error(kBase + "pour_mode: layers\n", 9, "unknown key");
+    expect_error("particles: [1, 2]\n", 1, "must be a mapping");
+    expect_error("particles:\n  count: 3\n  :: bad\n  [\n", 5, "not valid YAML");  // unclosed at the end
+}
