@@ -1,0 +1,143 @@
+// Whole replicas: stage order and result sanity, bitwise determinism (repeat, threads,
+// neighbour skin) and bit-for-bit restart from a checkpoint.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "io/checkpoint.hpp"
+#include "sim/replica_run.hpp"
+#include "test_support.hpp"
+
+using namespace hopper;
+
+namespace {
+
+SceneDesc tiny() { return load_scene(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml"); }
+
+struct Finished {
+    ReplicaResult result;
+    SimState state;
+};
+
+Finished run_replica(const SceneDesc& s, const RunHooks& hooks = {}) {
+    ReplicaRun run(s, make_cpu_backend(derive_features(s), make_sim_params(s)));
+    Finished f;
+    f.result = run.run(hooks);
+    run.backend().store(f.state);
+    return f;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expect_identical(const Finished& a, const Finished& b) {
+    EXPECT_EQ(a.result.avalanche_size, b.result.avalanche_size);
+    EXPECT_EQ(a.result.steps, b.result.steps);
+    EXPECT_EQ(a.result.reason, b.result.reason);
+    EXPECT_EQ(std::memcmp(&a.result.clog_time, &b.result.clog_time, sizeof(Real)), 0);
+    EXPECT_EQ(a.result.pour_time, b.result.pour_time);
+    EXPECT_EQ(a.result.settle_time, b.result.settle_time);
+    const ParticleStore &p = a.state.particles, &q = b.state.particles;
+    EXPECT_TRUE(same_bits(p.id, q.id));
+    EXPECT_TRUE(same_bits(p.position, q.position));
+    EXPECT_TRUE(same_bits(p.velocity, q.velocity));
+    EXPECT_TRUE(same_bits(p.omega, q.omega));
+    EXPECT_TRUE(same_bits(p.wall_history, q.wall_history));
+}
+
+}  // namespace
+
+TEST(HopperRun, TinyHopperPoursSettlesOpensAndClogs) {
+    const SceneDesc s = tiny();
+    const Finished f = run_replica(s);
+    const ReplicaResult& r = f.result;
+    EXPECT_EQ(r.reason, EndReason::Clogged);  // a 2.4 d orifice clogs long before the limit
+    EXPECT_FALSE(r.censored);
+    EXPECT_GE(r.avalanche_size, 0);
+    EXPECT_LT(r.avalanche_size, s.count);
+    EXPECT_EQ(r.particles_remaining, s.count - r.avalanche_size);
+    // stages in order, each of positive length, adding up to the steps taken
+    EXPECT_GT(r.pour_time, 0);
+    EXPECT_GT(r.settle_time, 0);
+    EXPECT_TRUE(r.settled);
+    EXPECT_GE(r.clog_time, 0);
+    EXPECT_GE(r.discharge_time, r.clog_time + s.clog_window);
+    EXPECT_NEAR(r.pour_time + r.settle_time + r.discharge_time, r.steps * s.time_step, 1e-12);
+    // every particle that left was removed below the outlet; the rest are inside the funnel
+    int64_t below = 0;
+    for (std::size_t i = 0; i < f.state.particles.size(); ++i)
+        if (f.state.particles.position[i].z < 0) ++below;
+    EXPECT_EQ(static_cast<int64_t>(f.state.particles.size()) - below, s.count - r.avalanche_size);
+}
+
+TEST(HopperRun, SameSeedTwiceIsBitwiseIdentical) {
+    const SceneDesc s = tiny();
+    expect_identical(run_replica(s), run_replica(s));
+    SceneDesc other = s;
+    other.seed = s.seed + 1;
+    EXPECT_FALSE(same_bits(run_replica(other).state.particles.position, run_replica(s).state.particles.position));
+}
+
+TEST(HopperRun, ThreadCountDoesNotChangeABit) {
+    const SceneDesc s = tiny();
+    omp_set_num_threads(1);
+    const Finished one = run_replica(s);
+    omp_set_num_threads(2);
+    const Finished two = run_replica(s);
+    expect_identical(one, two);
+}
+
+TEST(HopperRun, NeighbourSkinAndRebuildTimingDoNotChangeABit) {
+    // design.md: a rebuild changes only which non-touching pairs are listed
+    SceneDesc s = tiny();
+    const Finished a = run_replica(s);
+    s.neighbor_skin = 0.3 * s.diameter;
+    const Finished b = run_replica(s);
+    expect_identical(a, b);
+}
+
+TEST(HopperRun, RestartFromCheckpointEqualsTheUninterruptedRun) {
+    const SceneDesc s = tiny();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "hopper_restart_test.checkpoint.h5").string();
+    // checkpoints in the settle stage and in the discharge stage
+    for (const Stage wanted : {Stage::Settle, Stage::Discharge}) {
+        bool written = false;
+        RunHooks hooks;
+        hooks.on_checkpoint = [&](const StageState& st, const Backend& b) {
+            if (written || st.stage != wanted) return;
+            if (wanted == Stage::Discharge && st.counters.exits < 3) return;
+            SimState state;
+            b.store(state);
+            write_checkpoint(path, s, st, state);
+            written = true;
+        };
+        const Finished full = run_replica(s, hooks);
+        ASSERT_TRUE(written);
+        const Checkpoint ck = read_checkpoint(path, s);
+        ASSERT_EQ(ck.stage.stage, wanted);
+        ReplicaRun resumed(s, make_cpu_backend(derive_features(s), make_sim_params(s)));
+        resumed.restore(ck.stage, ck.state);
+        Finished again;
+        again.result = resumed.run();
+        resumed.backend().store(again.state);
+        expect_identical(full, again);
+    }
+    std::filesystem::remove(path);
+}
+
+TEST(HopperRun, CheckpointOfAnotherSceneIsRefused) {
+    const SceneDesc s = tiny();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "hopper_refuse_test.checkpoint.h5").string();
+    SimState state;
+    write_checkpoint(path, s, StageState{}, state);
+    SceneDesc other = parse_scene(s.text + "\n# changed\n", "other.yaml");
+    EXPECT_THROW(read_checkpoint(path, other), RunError);
+    std::filesystem::remove(path);
+}
