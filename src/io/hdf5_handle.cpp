@@ -58,20 +58,25 @@ H5Handle h5_open_or_create_group(hid_t parent, const std::string& name) {
 
 void h5_write_string_attribute(hid_t obj, const std::string& name, const std::string& value) {
     if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+    // variable-length UTF-8, so h5py reads it as str
     H5Handle type(H5Tcopy(H5T_C_S1));
-    h5_check(H5Tset_size(type, value.size() + 1), name);
+    h5_check(H5Tset_size(type, H5T_VARIABLE), name);
+    h5_check(H5Tset_cset(type, H5T_CSET_UTF8), name);
     H5Handle space(H5Screate(H5S_SCALAR));
     H5Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), name.c_str());
-    h5_check(H5Awrite(attr, type, value.c_str()), name);
+    const char* text = value.c_str();
+    h5_check(H5Awrite(attr, type, &text), name);
 }
 
 std::string h5_read_string_attribute(hid_t obj, const std::string& name) {
     H5Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), name.c_str());
     H5Handle type(H5Aget_type(attr));
-    std::string buf(H5Tget_size(type), '\0');
-    h5_check(H5Aread(attr, type, buf.data()), name);
-    while (!buf.empty() && buf.back() == '\0') buf.pop_back();
-    return buf;
+    if (H5Tis_variable_str(type) <= 0) throw RunError("attribute " + name + " is not a string");
+    char* text = nullptr;
+    h5_check(H5Aread(attr, type, &text), name);
+    std::string out = text ? text : "";
+    H5free_memory(text);
+    return out;
 }
 
 namespace {

@@ -1,0 +1,147 @@
+// The hopper command line as a user meets it: help, info, bad scenes with their exit code and
+// file:line message, a run that writes results, snapshots with XDMF, and a CLI restart.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "io/results_file.hpp"
+
+using namespace hopper;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Output {
+    int code;
+    std::string text;  ///< stdout and stderr together
+};
+
+Output run_hopper(const std::string& args) {
+    const std::string cmd = std::string(HOPPER_EXE) + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    Output out{-1, {}};
+    std::array<char, 4096> buf;
+    while (std::fgets(buf.data(), buf.size(), pipe)) out.text += buf.data();
+    const int status = pclose(pipe);
+    out.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return out;
+}
+
+fs::path temp_dir() {
+    const fs::path d = fs::temp_directory_path() / "hopper_cli_test";
+    fs::create_directories(d);
+    return d;
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+    const fs::path p = temp_dir() / name;
+    std::ofstream(p) << text;
+    return p.string();
+}
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+const std::string kTiny = HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml";
+
+}  // namespace
+
+TEST(Cli, HelpListsTheCommands) {
+    const Output o = run_hopper("--help");
+    EXPECT_EQ(o.code, 0);
+    for (const char* cmd : {"run", "info", "bench"}) EXPECT_NE(o.text.find(cmd), std::string::npos);
+    const Output r = run_hopper("run --help");
+    EXPECT_EQ(r.code, 0);
+    for (const char* opt : {"--out", "--threads", "--checkpoint-every", "--restart"})
+        EXPECT_NE(r.text.find(opt), std::string::npos) << opt;
+}
+
+TEST(Cli, InfoPrintsFeaturesTimestepAnalysisAndMemory) {
+    const Output o = run_hopper("info " HOPPER_SOURCE_DIR "/input/flat_D3.yaml");
+    ASSERT_EQ(o.code, 0) << o.text;
+    for (const char* what : {"friction (tangential history, rotation)", "flat bottom", "Rayleigh time",
+                             "5.1164e-07", "steps per collision", "(coarse)", "memory estimate"})
+        EXPECT_NE(o.text.find(what), std::string::npos) << what << "\n" << o.text;
+    const Output cone = run_hopper("info " HOPPER_SOURCE_DIR "/input/cone30_D3.yaml");
+    ASSERT_EQ(cone.code, 0) << cone.text;
+    EXPECT_NE(cone.text.find("cylinder + cone"), std::string::npos);
+}
+
+TEST(Cli, BadScenesExitWithCodeAndFileLine) {
+    const std::string base = read_text(kTiny);
+    auto with = [&](const std::string& from, const std::string& to) {
+        std::string s = base;
+        const auto pos = s.find(from);
+        EXPECT_NE(pos, std::string::npos) << from;
+        return s.replace(pos, from.size(), to);
+    };
+    const struct {
+        std::string name, yaml, message;
+    } cases[] = {
+        {"unknown_key", base + "colour: blue\n", "unknown key 'colour'"},
+        {"negative_radius", with("diameter: 1.0e-3", "diameter: -1.0e-3"), "must be positive"},
+        {"wide_orifice", with("orifice_diameter: 2.4 d", "orifice_diameter: 9 d"), "not narrower than the funnel"},
+        {"too_many", with("count: 250", "count: 25000"), "cannot fit"},
+        {"unstable_dt", with("time_step: 2.0e-6", "time_step: 2.0e-5"), "cannot be stable"},
+    };
+    for (const auto& c : cases) {
+        const std::string path = write_file(c.name + ".yaml", c.yaml);
+        const Output o = run_hopper("run " + path + " --quiet");
+        EXPECT_EQ(o.code, kExitScene) << c.name << ": " << o.text;
+        EXPECT_NE(o.text.find(c.message), std::string::npos) << c.name << ": " << o.text;
+        EXPECT_NE(o.text.find(path + ":"), std::string::npos) << c.name << ": " << o.text;
+        const Output info = run_hopper("info " + path);
+        EXPECT_EQ(info.code, kExitScene) << c.name;
+    }
+    const Output missing = run_hopper("run /nonexistent/scene.yaml");
+    EXPECT_EQ(missing.code, kExitScene);
+    EXPECT_NE(missing.text.find("cannot open the scene file"), std::string::npos);
+}
+
+TEST(Cli, RunWritesResultsSnapshotsAndXdmf) {
+    std::string scene = read_text(kTiny);
+    scene.replace(scene.find("  check_every: 100"), 18, "  check_every: 100\n  snapshot_every: 20000");
+    const std::string path = write_file("snap.yaml", scene);
+    const fs::path out = temp_dir() / "snap.h5";
+    const Output o = run_hopper("run " + path + " --quiet --threads 2 --out " + out.string());
+    ASSERT_EQ(o.code, 0) << o.text;
+    EXPECT_NE(o.text.find("avalanche size s = "), std::string::npos) << o.text;
+    const auto rows = ResultsFile::read_rows(out.string());
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].reason, EndReason::Clogged);
+    EXPECT_NE(o.text.find("s = " + std::to_string(rows[0].avalanche_size)), std::string::npos);
+    const std::string xmf = read_text(temp_dir() / "snap.xmf");
+    EXPECT_NE(xmf.find("CollectionType=\"Temporal\""), std::string::npos);
+    EXPECT_NE(xmf.find("snap.h5:/snapshots/000000020000/position"), std::string::npos);
+    EXPECT_NE(xmf.find("Polyvertex"), std::string::npos);
+}
+
+TEST(Cli, RestartFromTheCheckpointGivesTheSameRow) {
+    const fs::path full = temp_dir() / "full.h5", part = temp_dir() / "part.h5";
+    const Output a = run_hopper("run " + kTiny + " --quiet --out " + full.string() + " --checkpoint-every 50000");
+    ASSERT_EQ(a.code, 0) << a.text;
+    const fs::path ck = temp_dir() / "full.checkpoint.h5";
+    ASSERT_TRUE(fs::exists(ck));
+    fs::copy_file(ck, temp_dir() / "copy.checkpoint.h5", fs::copy_options::overwrite_existing);
+    const Output b = run_hopper("run " + kTiny + " --quiet --out " + part.string() + " --restart " +
+                            (temp_dir() / "copy.checkpoint.h5").string());
+    ASSERT_EQ(b.code, 0) << b.text;
+    EXPECT_NE(b.text.find("restarted from"), std::string::npos);
+    const auto ra = ResultsFile::read_rows(full.string()), rb = ResultsFile::read_rows(part.string());
+    ASSERT_EQ(ra.size(), 1u);
+    ASSERT_EQ(rb.size(), 1u);
+    EXPECT_EQ(ra[0].avalanche_size, rb[0].avalanche_size);
+    EXPECT_EQ(ra[0].clog_time, rb[0].clog_time);
+    EXPECT_EQ(ra[0].steps, rb[0].steps);
+    const Output wrong = run_hopper("run " HOPPER_SOURCE_DIR "/input/small_hopper.yaml --quiet --restart " + ck.string());
+    EXPECT_EQ(wrong.code, kExitRunError);
+    EXPECT_NE(wrong.text.find("different scene"), std::string::npos) << wrong.text;
+}

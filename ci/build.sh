@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Configures and builds hopper (Release) into build/ with the system's packages.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_BUILD_TESTS=ON
+cmake --build build -j "$(nproc)"
