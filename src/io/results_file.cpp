@@ -62,7 +62,13 @@ ResultsFile::ResultsFile(const std::string& path, const SceneDesc& scene, const 
     : m_path(path) {
     if (reopen && std::filesystem::exists(path)) {
         m_file = h5_open_file(path, true);
-        if (h5_read_string_attribute(m_file, "scene_text") != scene.text)
+        std::string stored;
+        try {
+            stored = h5_read_string_attribute(m_file, "scene_text");
+        } catch (const RunError&) {
+            throw RunError(path + " is not a hopper results file; choose another --out");
+        }
+        if (stored != scene.text)
             throw RunError(path + " holds results of a different scene; choose another --out");
         return;
     }

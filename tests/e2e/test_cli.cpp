@@ -2,6 +2,7 @@
 // file:line message, a run that writes results, snapshots with XDMF, and a CLI restart.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -33,9 +34,14 @@ Output run_hopper(const std::string& args) {
     return out;
 }
 
+/// A fresh folder per test process (ctest runs each test in its own process, in parallel).
 fs::path temp_dir() {
-    const fs::path d = fs::temp_directory_path() / "hopper_cli_test";
-    fs::create_directories(d);
+    static const fs::path d = [] {
+        const fs::path p = fs::temp_directory_path() / ("hopper_cli_test_" + std::to_string(getpid()));
+        fs::remove_all(p);
+        fs::create_directories(p);
+        return p;
+    }();
     return d;
 }
 
