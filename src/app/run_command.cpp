@@ -62,7 +62,16 @@ int run_command(const RunOptions& o) {
         b.store(state);
         write_checkpoint(checkpoint_path, scene, s, state);
     };
-    const ReplicaResult r = replica.run(hooks);
+    ReplicaResult r;
+    try {
+        r = replica.run(hooks);
+    } catch (const UnstableRun&) {
+        // keep the evidence: the state at the moment of failure as a snapshot
+        progress.finish();
+        hooks.on_snapshot(replica.stage(), replica.backend());
+        fmt::print(stderr, "the failing state is snapshot {} in {}\n", replica.stage().counters.step, out);
+        throw;
+    }
     progress.finish();
     results.append(r);
 

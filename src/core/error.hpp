@@ -24,6 +24,12 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// The state went unstable (NaN, runaway speed): the message says where and what limit.
+class UnstableRun : public RunError {
+public:
+    using RunError::RunError;
+};
+
 /// Exit codes of the hopper program.
 enum ExitCode : int { kExitOk = 0, kExitRunError = 1, kExitUsage = 2, kExitScene = 3 };
 

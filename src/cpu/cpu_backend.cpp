@@ -45,21 +45,28 @@ public:
     Observation observe() const override {
         const ParticleStore& p = m_state.particles;
         const int64_t n = static_cast<int64_t>(p.size());
-        int64_t active = 0, in_funnel = 0, energy = 0;
+        int64_t active = 0, in_funnel = 0, energy = 0, nonfinite = 0, escaped = 0;
         Real near = 0, top = -1e300, fastest = 0;
         const Real r_obs2 = m_params.observe_radius * m_params.observe_radius;
         const Real unit = m_params.energy_unit;
-#pragma omp parallel for reduction(+ : active, in_funnel, energy) \
+#pragma omp parallel for reduction(+ : active, in_funnel, energy, nonfinite, escaped) \
     reduction(max : near, top, fastest) schedule(static)
         for (int64_t i = 0; i < n; ++i) {
             if (!p.active[i]) continue;
             ++active;
             if (!p.exited[i]) ++in_funnel;
             const Real v2 = norm2(p.velocity[i]);
+            if (!std::isfinite(v2) || !std::isfinite(norm2(p.position[i]))) {
+                ++nonfinite;
+                continue;
+            }
             Real ke = 0.5 * p.mass[i] * v2;
             if constexpr (FS::kFriction)
                 ke += 0.5 * sphere_inertia(p.mass[i], p.radius[i]) * norm2(p.omega[i]);
             energy += std::llround(std::min(ke / unit, 1e15));  // exact integer sum
+            const Vec3 x = p.position[i];
+            const Real wall = m_params.funnel.cylinder_radius + p.radius[i];
+            if (x.x * x.x + x.y * x.y > wall * wall) ++escaped;
             const Real speed = std::sqrt(v2);
             fastest = std::max(fastest, speed);
             if (norm2(p.position[i]) < r_obs2) near = std::max(near, speed);
@@ -72,6 +79,8 @@ public:
         o.max_speed_near_orifice = near;
         o.max_height = top;
         o.max_speed = fastest;
+        o.nonfinite = nonfinite;
+        o.escaped = escaped;
         return o;
     }
 

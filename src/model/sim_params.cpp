@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "model/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
 
 namespace hopper {
@@ -28,6 +29,8 @@ SimParams make_sim_params(const SceneDesc& s) {
     // thousands of particles at metres per second stay far below int64 overflow
     const Real reference = std::max(s.settle_kinetic_energy, 0.5 * s.particle_mass() * 1e-6);
     p.energy_unit = reference * 1e-6;
+    // nothing in a funnel moves ten times faster than the fastest expected impact
+    p.speed_limit = 10 * expected_impact_speed(s);
     return p;
 }
 

@@ -19,6 +19,7 @@ struct SimParams {
     Real removal_z = 0;  ///< and removed below this
     Real observe_radius = 0;  ///< "near the orifice": within this distance of its centre
     Real energy_unit = 0;     ///< fixed-point unit of kinetic-energy sums [J]
+    Real speed_limit = 0;     ///< a faster particle means the run went unstable [m/s]
 };
 
 SimParams make_sim_params(const SceneDesc& scene);

@@ -31,6 +31,8 @@ struct Observation {
     Real max_speed_near_orifice = 0; ///< largest speed within observe_radius of the orifice
     Real max_height = -1e300;        ///< highest centre
     Real max_speed = 0;              ///< largest speed anywhere
+    int64_t nonfinite = 0;           ///< particles with a NaN or infinite position or velocity
+    int64_t escaped = 0;             ///< particles outside the cylinder wall
 };
 
 /// A backend advances the particles of a replica with the shared physics headers. The CPU

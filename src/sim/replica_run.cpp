@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
 
 namespace hopper {
 
@@ -34,7 +39,9 @@ const Comm& ReplicaRun::serial_comm() {
 ReplicaRun::ReplicaRun(const SceneDesc& scene, std::unique_ptr<Backend> backend, uint32_t replica,
                        const Comm& comm)
     : m_scene(scene), m_backend(std::move(backend)), m_replica(replica), m_comm(comm),
-      m_pourer(scene, replica), m_energy_unit(make_sim_params(scene).energy_unit) {
+      m_pourer(scene, replica), m_energy_unit(make_sim_params(scene).energy_unit),
+      m_speed_limit(make_sim_params(scene).speed_limit),
+      m_wall_radius(scene.funnel_diameter / 2) {
     SimState initial;
     initial.particles.rotation = derive_features(scene).friction;
     m_pourer.insert(initial.particles, -1e300);
@@ -71,7 +78,35 @@ void ReplicaRun::finish(EndReason reason) {
     m_stage.stage = Stage::Done;
 }
 
+void ReplicaRun::watchdog(const Observation& obs) const {
+    const int64_t nonfinite = m_comm.sum(obs.nonfinite), escaped = m_comm.sum(obs.escaped);
+    const Real fastest = m_comm.max(obs.max_speed);
+    if (nonfinite == 0 && escaped == 0 && fastest <= m_speed_limit) return;
+    SimState state;
+    m_backend->store(state);
+    const ParticleStore& p = state.particles;
+    std::string culprits;
+    int listed = 0;
+    for (std::size_t i = 0; i < p.size() && listed < 5; ++i) {
+        const Real v = norm(p.velocity[i]);
+        const Vec3 x = p.position[i];
+        const bool outside = std::hypot(x.x, x.y) > m_wall_radius + p.radius[i];
+        if (!p.active[i] || (std::isfinite(v) && std::isfinite(norm(x)) && v <= m_speed_limit && !outside))
+            continue;
+        culprits += fmt::format("\n  particle {} at ({:.6g}, {:.6g}, {:.6g}) m, speed {:.4g} m/s", p.id[i],
+                                p.position[i].x, p.position[i].y, p.position[i].z, v);
+        ++listed;
+    }
+    throw UnstableRun(fmt::format(
+        "the run went unstable at step {} (t = {:.6f} s, {} stage): {} particle(s) with NaN or "
+        "infinite values, {} outside the funnel wall, fastest {:.4g} m/s against the limit "
+        "{:.4g} m/s (10x the expected impact speed); reduce time_step (see hopper info){}",
+        m_stage.counters.step, time(), stage_name(m_stage.stage), nonfinite, escaped, fastest,
+        m_speed_limit, culprits));
+}
+
 void ReplicaRun::check(Observation& obs) {
+    watchdog(obs);
     const int64_t step = m_stage.counters.step;
     const Real dt = m_scene.time_step;
     switch (m_stage.stage) {

@@ -59,6 +59,7 @@ public:
 
 private:
     void check(Observation& obs);
+    void watchdog(const Observation& obs) const;
     void insert_particles(Real highest);
     void open_baffle();
     void finish(EndReason reason);
@@ -71,6 +72,8 @@ private:
     Pourer m_pourer;
     StageState m_stage;
     Real m_energy_unit;
+    Real m_speed_limit;
+    Real m_wall_radius;
     Observation m_last{};
 };
 

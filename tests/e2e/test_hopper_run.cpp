@@ -141,3 +141,24 @@ TEST(HopperRun, CheckpointOfAnotherSceneIsRefused) {
     EXPECT_THROW(read_checkpoint(path, other), RunError);
     std::filesystem::remove(path);
 }
+
+TEST(HopperRun, WatchdogStopsANanOrRunawayStateWithADiagnostic) {
+    const SceneDesc s = tiny();
+    for (const bool nan : {true, false}) {
+        ReplicaRun run(s, make_cpu_backend(derive_features(s), make_sim_params(s)));
+        SimState state;
+        run.backend().store(state);
+        ASSERT_GT(state.particles.size(), 3u);
+        state.particles.velocity[3] = nan ? Vec3{NAN, 0, 0} : Vec3{1e3, 0, 0};
+        run.restore(run.stage(), state);
+        try {
+            run.run();
+            FAIL() << "an unstable state ran on (nan = " << nan << ")";
+        } catch (const UnstableRun& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find("went unstable at step"), std::string::npos) << msg;
+            EXPECT_NE(msg.find("particle 3 at"), std::string::npos) << msg;
+            EXPECT_NE(msg.find(nan ? "1 particle(s) with NaN" : "against the limit"), std::string::npos) << msg;
+        }
+    }
+}
