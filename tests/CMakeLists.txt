@@ -25,7 +25,8 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_scene.cpp)
 hopper_test(validation_tests LABEL validation SOURCES
   validation/test_impacts.cpp
-  validation/test_energy.cpp)
+  validation/test_energy.cpp
+  validation/test_contact_mechanics.cpp)
 hopper_test(e2e_tests LABEL e2e SOURCES
   e2e/test_hopper_run.cpp
   e2e/test_cli.cpp)

@@ -162,3 +162,35 @@ TEST(HopperRun, WatchdogStopsANanOrRunawayStateWithADiagnostic) {
         }
     }
 }
+
+TEST(HopperRun, ConicalHopperHoldsItsPileAndDischarges) {
+    // the tiny hopper with a 45 degree cone: the pile rests on the cone (no particle deeper
+    // than 1 % of its radius into a wall) and the run ends in a clog or an empty funnel
+    std::string text = tiny().text;
+    const std::string orifice = "  orifice_diameter: 2.4 d";
+    text.replace(text.find(orifice), orifice.size(), orifice + "\n  cone_angle: 45");
+    const SceneDesc cone = parse_scene(text, "cone.yaml");
+    ASSERT_TRUE(derive_features(cone).cone);
+    SceneDesc settle_only = cone;
+    settle_only.run_discharge = false;
+    const Finished pile = run_replica(settle_only);
+    EXPECT_EQ(pile.result.reason, EndReason::StagesDone);
+    const FunnelGeometry g = make_sim_params(cone).funnel;
+    const ParticleStore& p = pile.state.particles;
+    ASSERT_EQ(static_cast<int64_t>(p.size()), cone.count);
+    int on_cone = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Real r = p.radius[i];
+        for (const WallContact& c : {cylinder_contact(g, p.position[i], r), cone_contact(g, p.position[i], r),
+                                     rim_contact(g, p.position[i], r), baffle_contact(g, p.position[i], r)})
+            if (c.touching) EXPECT_GT(c.distance, 0.99 * r) << "particle " << p.id[i];
+        if (cone_contact(g, p.position[i], r).touching) ++on_cone;
+        const Real rho = std::hypot(p.position[i].x, p.position[i].y);
+        if (p.position[i].z < g.cone_top_z)  // inside the cone's radius at that height
+            EXPECT_LT(rho, g.orifice_radius + p.position[i].z / std::tan(M_PI / 4) + 1e-9);
+    }
+    EXPECT_GT(on_cone, 10);
+    const Finished full = run_replica(cone);
+    EXPECT_TRUE(full.result.reason == EndReason::Clogged || full.result.reason == EndReason::Emptied);
+    EXPECT_GE(full.result.avalanche_size, 0);
+}
