@@ -10,6 +10,13 @@
 
 namespace hopper::test {
 
+/// The `particles:` section of the study material (study.md Table 1) with restitution e.
+inline std::string study_particles_yaml(double restitution) {
+    return "particles:\n  diameter: 1.0e-3\n  density: 2500\n  young_modulus: 70.0e9\n"
+           "  poisson_ratio: 0.25\n  friction: 0.2\n  restitution: " +
+           std::to_string(restitution) + "\n";
+}
+
 /// A scene from YAML text (parsed and validated like a file).
 inline SceneDesc scene(const std::string& yaml) { return parse_scene(yaml, "<test>"); }
 

@@ -18,25 +18,18 @@ constexpr Real kR = 5e-4, kMass = 1.30900e-6, kG = 9.81;
 
 /// One study sphere in a wide funnel whose orifice (90 d) is closed by the baffle z = 0.
 std::string sphere_scene(const std::string& particle, Real restitution, Real dt, Real gravity) {
-    return fmt::format(R"(particles:
-  diameter: 1.0e-3
-  density: 2500
-  young_modulus: 70.0e9
-  poisson_ratio: 0.25
-  friction: 0.2
-  restitution: {0}
-funnel:
+    return test::study_particles_yaml(restitution) + fmt::format(R"(funnel:
   diameter: 100 d
   orifice_diameter: 90 d
-gravity: {2}
-time_step: {1}
+gravity: {1}
+time_step: {0}
 stages: [pour]
 pour:
   mode: given
   particles:
-    - {3}
+    - {2}
 )",
-                       restitution, dt, gravity, particle);
+                       dt, gravity, particle);
 }
 
 /// Static overlap of the sphere resting on a same-material plane (validation.md V-12).

@@ -58,26 +58,19 @@ std::string impact_scene(bool pair, Real v, Real restitution, Real dt, bool clam
                                 -5e-4 - gap, v / 2, 5e-4 + gap, -v / 2);
     else
         particles = fmt::format("    - {{position: [0, 0, {}], velocity: [0, 0, {}]}}\n", 5e-4 + gap, -v);
-    return fmt::format(R"(particles:
-  diameter: 1.0e-3
-  density: 2500
-  young_modulus: 70.0e9
-  poisson_ratio: 0.25
-  friction: 0.2
-  restitution: {0}
-funnel:
+    return test::study_particles_yaml(restitution) + fmt::format(R"(funnel:
   diameter: 20 d
   orifice_diameter: 6 d
 contact:
-  clamp_tensile: {3}
+  clamp_tensile: {2}
 gravity: 0
-time_step: {1}
+time_step: {0}
 stages: [pour]
 pour:
   mode: given
   particles:
-{2})",
-                       restitution, dt, particles, clamp ? "true" : "false");
+{1})",
+                       dt, particles, clamp ? "true" : "false");
 }
 
 constexpr Real kMass = 1.30900e-6, kRadius = 5e-4;
