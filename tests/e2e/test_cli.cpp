@@ -89,6 +89,11 @@ TEST(Cli, BadScenesExitWithCodeAndFileLine) {
         EXPECT_NE(pos, std::string::npos) << from;
         return s.replace(pos, from.size(), to);
     };
+    std::string overlapping = with("  count: 250\n", "");
+    const std::string pour = "pour:\n  height: 16 d\n  seed: 13\n";
+    overlapping.replace(overlapping.find(pour), pour.size(),
+                        "pour:\n  mode: given\n  particles:\n    - {position: [0, 0, 5 d]}\n"
+                        "    - {position: [0.5 d, 0, 5 d]}\n");
     const struct {
         std::string name, yaml, message;
     } cases[] = {
@@ -97,6 +102,7 @@ TEST(Cli, BadScenesExitWithCodeAndFileLine) {
         {"wide_orifice", with("orifice_diameter: 2.4 d", "orifice_diameter: 9 d"), "not narrower than the funnel"},
         {"too_many", with("count: 250", "count: 25000"), "cannot fit"},
         {"unstable_dt", with("time_step: 2.0e-6", "time_step: 2.0e-5"), "cannot be stable"},
+        {"overlapping", overlapping, "overlaps particle 0"},
     };
     for (const auto& c : cases) {
         const std::string path = write_file(c.name + ".yaml", c.yaml);

@@ -92,7 +92,12 @@ TEST(Energy, ElasticFrictionlessBoxConservesEnergy) {
     EXPECT_LT(worst, 1e-4 * e0.kinetic) << "initial kinetic energy " << e0.kinetic;
     RecordProperty("relative_drift", fmt::format("{:.3e}", worst / e0.kinetic));
     // mu = 0: no torque, the spheres never spin (and the frictionless build has no omega)
-    EXPECT_FALSE(e.state().particles.rotation);
+    const SimState st = e.state();
+    EXPECT_FALSE(st.particles.rotation);
+    EXPECT_TRUE(st.particles.omega.empty());
+    EXPECT_TRUE(st.particles.wall_history.empty());
+    EXPECT_TRUE(st.rows.history.empty());  // no tangential history storage at all
+    EXPECT_GT(st.rows.partner.size(), 0u);
 }
 
 TEST(Energy, HalvingTheStepReducesTheDrift) {
