@@ -83,14 +83,10 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
         auto slot = [&](int s) { return FS::kFriction ? wall_hist + s : nullptr; };
         add_wall_contact<FS>(pw, cylinder_contact(g, x[i], r[i]), r[i], m[i], v[i], wi,
                              slot(kWallCylinder), dt, force, torque);
-        if constexpr (FS::kCone)
-            add_wall_contact<FS>(pw, cone_contact(g, x[i], r[i]), r[i], m[i], v[i], wi,
-                                 slot(kWallBottom), dt, force, torque);
-        else
-            add_wall_contact<FS>(pw, flat_bottom_contact(g, x[i], r[i]), r[i], m[i], v[i], wi,
-                                 slot(kWallBottom), dt, force, torque);
-        add_wall_contact<FS>(pw, rim_contact(g, x[i], r[i]), r[i], m[i], v[i], wi, slot(kWallRim),
-                             dt, force, torque);
+        // bottom face or, off the face on the orifice side, the rim edge (one surface, one slot)
+        WallContact bottom = FS::kCone ? cone_contact(g, x[i], r[i]) : flat_bottom_contact(g, x[i], r[i]);
+        if (!bottom.touching) bottom = rim_contact(g, x[i], r[i]);
+        add_wall_contact<FS>(pw, bottom, r[i], m[i], v[i], wi, slot(kWallBottom), dt, force, torque);
         if (baffle_closed)
             add_wall_contact<FS>(pw, baffle_contact(g, x[i], r[i]), r[i], m[i], v[i], wi,
                                  slot(kWallBaffle), dt, force, torque);

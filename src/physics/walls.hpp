@@ -21,9 +21,11 @@ struct FunnelGeometry {
     Real baffle_z = 0;         ///< height of the baffle plane [m]
 };
 
-/// Wall types, also the index of each wall's tangential-history slot of a particle.
-enum WallSlot : int { kWallCylinder = 0, kWallBottom = 1, kWallRim = 2, kWallBaffle = 3 };
-constexpr int kWallSlots = 4;
+/// Tangential-history slots of a particle's wall contacts. The bottom face (flat or cone) and
+/// the orifice rim are one continuous surface and never touch a particle at the same time, so
+/// they share a slot: the spring carries over as a particle rolls from the face onto the edge.
+enum WallSlot : int { kWallCylinder = 0, kWallBottom = 1, kWallBaffle = 2 };
+constexpr int kWallSlots = 3;
 
 /// A particle-wall contact: distance from the closest wall point to the centre and the unit
 /// normal pointing from that wall point to the centre. Walls are spheres of infinite radius
