@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash ci/install_deps.sh
 bash ci/build.sh
-./build/hopper run input/small_hopper.yaml --out small_hopper.h5
+./build/hopper run input/small_hopper.yaml --out small_hopper.h5 --overwrite

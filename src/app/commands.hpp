@@ -11,6 +11,7 @@ struct RunOptions {
     int64_t checkpoint_every = 0;  ///< steps; 0 = no checkpoints
     std::string restart;           ///< checkpoint to continue from
     bool quiet = false;
+    bool overwrite = false;        ///< replace an existing results file
 };
 int run_command(const RunOptions& options);
 

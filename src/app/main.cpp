@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--restart", run.restart, "continue from this checkpoint")
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--quiet,-q", run.quiet, "no progress line");
+    run_cmd->add_flag("--overwrite", run.overwrite, "replace the results file if it exists");
 
     std::string info_scene;
     CLI::App* info_cmd = app.add_subcommand("info", "print the derived feature set, the time-step "

@@ -34,6 +34,9 @@ int run_command(const RunOptions& o) {
                                    o.checkpoint_every, scene.check_every));
     const std::string out =
         o.out.empty() ? std::filesystem::path(o.scene).stem().string() + ".h5" : o.out;
+    if (o.restart.empty() && !o.overwrite && std::filesystem::exists(out))
+        throw RunError(out + " exists and holds earlier results; choose another --out or pass "
+                             "--overwrite to replace it");
     const std::string checkpoint_path = out.substr(0, out.rfind('.')) + ".checkpoint.h5";
 
     const Features features = derive_features(scene);

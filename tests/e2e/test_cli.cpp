@@ -130,6 +130,11 @@ TEST(Cli, RunWritesResultsSnapshotsAndXdmf) {
     ASSERT_EQ(rows.size(), 1u);
     EXPECT_EQ(rows[0].reason, EndReason::Clogged);
     EXPECT_NE(o.text.find("s = " + std::to_string(rows[0].avalanche_size)), std::string::npos);
+    // a second run does not silently replace finished results
+    const Output again = run_hopper("run " + path + " --quiet --out " + out.string());
+    EXPECT_EQ(again.code, kExitRunError);
+    EXPECT_NE(again.text.find("--overwrite"), std::string::npos) << again.text;
+    EXPECT_EQ(ResultsFile::read_rows(out.string()).size(), 1u);
     const std::string xmf = read_text(temp_dir() / "snap.xmf");
     EXPECT_NE(xmf.find("CollectionType=\"Temporal\""), std::string::npos);
     EXPECT_NE(xmf.find("snap.h5:/snapshots/000000020000/position"), std::string::npos);
