@@ -22,6 +22,7 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_tangential_history.cpp
   unit/test_walls.cpp
   unit/test_rng.cpp
+  unit/test_contact_rows.cpp
   unit/test_scene.cpp)
 hopper_test(validation_tests LABEL validation SOURCES
   validation/test_impacts.cpp
@@ -30,3 +31,14 @@ hopper_test(validation_tests LABEL validation SOURCES
 hopper_test(e2e_tests LABEL e2e SOURCES
   e2e/test_hopper_run.cpp
   e2e/test_cli.cpp)
+
+# The XDMF sidecar resolves to the snapshot datasets (what ParaView reads): run a tiny scene
+# with snapshots, then check the sidecar with h5py.
+find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(DEBIAN_PYTHON3)
+  add_test(NAME xdmf_sidecar_opens
+           COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
+                   -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/xdmf_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/xdmf_sidecar.cmake)
+  set_tests_properties(xdmf_sidecar_opens PROPERTIES LABELS e2e)
+endif()

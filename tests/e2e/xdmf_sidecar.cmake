@@ -1,0 +1,16 @@
+# Runs the tiny hopper with snapshots and checks the XDMF sidecar with tools/check_xdmf.py.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+file(READ ${SOURCE}/input/test_tiny_hopper.yaml scene)
+string(REPLACE "  check_every: 100" "  check_every: 100\n  snapshot_every: 50000" scene "${scene}")
+string(REPLACE "stages: [pour, settle, discharge]" "" scene "${scene}")
+file(WRITE ${WORK}/snap.yaml "${scene}stages: [pour, settle]\n")
+execute_process(COMMAND ${HOPPER} run ${WORK}/snap.yaml --quiet --out ${WORK}/snap.h5
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hopper run failed: ${rc}")
+endif()
+execute_process(COMMAND ${PYTHON} ${SOURCE}/tools/check_xdmf.py ${WORK}/snap.xmf RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the XDMF sidecar does not resolve: ${rc}")
+endif()
