@@ -23,6 +23,7 @@ struct BenchOptions {
     int64_t warmup_steps = 2000;
     int64_t steps = 3000;
     int64_t discharge_lead_steps = 20000;  ///< steps after opening before discharge is timed
+    std::string pile;  ///< cached settled pile; default <scene stem>.pile.h5
 };
 int bench_command(const BenchOptions& options);
 

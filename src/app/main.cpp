@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--warmup", bench.warmup_steps, "untimed steps before each measurement");
     bench_cmd->add_option("--discharge-lead", bench.discharge_lead_steps,
                           "steps between opening and the timed discharge steps");
+    bench_cmd->add_option("--pile", bench.pile,
+                          "settled pile to start from (made by pouring the scene once and kept "
+                          "for later runs); default <scene name>.pile.h5");
 
     CLI11_PARSE(app, argc, argv);
     try {
