@@ -20,14 +20,15 @@ struct Timing {
     double us_per_step = 0;
     double particle_steps_per_s = 0;
     int64_t particles = 0;
+    double rebuilds_per_1000 = 0;  ///< neighbour rebuilds per 1000 steps
 };
 
 Timing time_steps(Backend& backend, StepCounters& c, int64_t steps) {
-    const int64_t n = backend.observe().active;
+    const int64_t n = backend.observe().active, rebuilds = c.rebuilds;
     const auto t0 = std::chrono::steady_clock::now();
     backend.advance(steps, c);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return {1e6 * s / steps, n * steps / s, n};
+    return {1e6 * s / steps, n * steps / s, n, 1000.0 * (c.rebuilds - rebuilds) / steps};
 }
 
 /// The settled pile of the scene (its own pour and settle stages), cached in `path`.
@@ -90,8 +91,8 @@ int bench_command(const BenchOptions& o) {
     fmt::print("# settling: {} untimed + {} timed steps on the settled pile; discharge: {} steps "
                "after opening, then {} timed\n",
                o.warmup_steps, o.steps, o.discharge_lead_steps, o.steps);
-    fmt::print("| variant | threads | stage | particles | contacts/particle | us/step | "
-               "particle-steps/s |\n|---|---|---|---|---|---|---|\n");
+    fmt::print("| variant | threads | stage | particles | contacts/particle | rebuilds/1000 steps "
+               "| us/step | particle-steps/s |\n|---|---|---|---|---|---|---|---|\n");
     for (const bool friction : {true, false}) {
         SceneDesc scene = base;
         if (!friction) scene.particle.friction = scene.wall.friction = 0;
@@ -114,11 +115,11 @@ int bench_command(const BenchOptions& o) {
             const double z_discharge = coordination(now);
             const Timing discharge = time_steps(*backend, c, o.steps);
             const char* name = friction ? "friction" : "frictionless";
-            fmt::print("| {} | {} | settling | {} | {:.2f} | {:.1f} | {:.3e} |\n", name, threads,
-                       settle.particles, z_settle, settle.us_per_step, settle.particle_steps_per_s);
-            fmt::print("| {} | {} | discharge | {} | {:.2f} | {:.1f} | {:.3e} |\n", name, threads,
-                       discharge.particles, z_discharge, discharge.us_per_step,
-                       discharge.particle_steps_per_s);
+            for (const auto& [stage, t, z] : {std::tuple{"settling", settle, z_settle},
+                                              std::tuple{"discharge", discharge, z_discharge}})
+                fmt::print("| {} | {} | {} | {} | {:.2f} | {:.1f} | {:.1f} | {:.3e} |\n", name,
+                           threads, stage, t.particles, z, t.rebuilds_per_1000, t.us_per_step,
+                           t.particle_steps_per_s);
             std::fflush(stdout);
         }
     }
