@@ -14,7 +14,10 @@ function(hopper_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE hopper_test_support)
   add_dependencies(${name} hopper)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABEL}" DISCOVERY_TIMEOUT 60)
+  # ctest runs tests side by side: one OpenMP thread each (threads of parallel tests spinning
+  # on a small machine starve each other); tests that compare thread counts set them themselves
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABEL}" ENVIRONMENT OMP_NUM_THREADS=1
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 hopper_test(unit_tests LABEL unit SOURCES
