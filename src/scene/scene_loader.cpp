@@ -46,7 +46,6 @@ void read_given_particles(YamlSection& pour, SceneDesc& s) {
         GivenParticle p;
         p.line = item.line();
         if (!item.has("position")) item.fail("position", "each particle needs a position [x, y, z]");
-        p.position = {0, 0, 0};
         // positions accept lengths with units, one per component
         YAML::Node pos = item.raw("position");
         if (!pos.IsSequence() || pos.size() != 3) item.fail("position", "expected [x, y, z]");
