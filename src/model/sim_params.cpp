@@ -1,6 +1,7 @@
 #include "model/sim_params.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "model/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
@@ -29,8 +30,9 @@ SimParams make_sim_params(const SceneDesc& s) {
     // thousands of particles at metres per second stay far below int64 overflow
     const Real reference = std::max(s.settle_kinetic_energy, 0.5 * s.particle_mass() * 1e-6);
     p.energy_unit = reference * 1e-6;
-    // nothing in a funnel moves ten times faster than the fastest expected impact
-    p.speed_limit = 10 * expected_impact_speed(s);
+    // nothing in a funnel moves ten times faster than the fastest expected impact (or than
+    // the free-fall speed over a diameter, for scenes that start at rest)
+    p.speed_limit = 10 * std::max(expected_impact_speed(s), std::sqrt(s.gravity * s.diameter));
     return p;
 }
 
