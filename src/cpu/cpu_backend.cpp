@@ -64,9 +64,7 @@ public:
             if constexpr (FS::kFriction)
                 ke += 0.5 * sphere_inertia(p.mass[i], p.radius[i]) * norm2(p.omega[i]);
             energy += std::llround(std::min(ke / unit, 1e15));  // exact integer sum
-            const Vec3 x = p.position[i];
-            const Real wall = m_params.funnel.cylinder_radius + p.radius[i];
-            if (x.x * x.x + x.y * x.y > wall * wall) ++escaped;
+            if (outside_cylinder(m_params.funnel, p.position[i], p.radius[i])) ++escaped;
             const Real speed = std::sqrt(v2);
             fastest = std::max(fastest, speed);
             if (norm2(p.position[i]) < r_obs2) near = std::max(near, speed);

@@ -36,6 +36,13 @@ struct WallContact {
     Vec3 normal{};
 };
 
+/// Is the centre farther from the axis than the cylinder wall plus a radius (the particle has
+/// left the funnel through its wall)?
+HOPPER_HD inline bool outside_cylinder(const FunnelGeometry& g, Vec3 p, Real radius) {
+    const Real wall = g.cylinder_radius + radius;
+    return p.x * p.x + p.y * p.y > wall * wall;
+}
+
 /// Unit radial vector of (x, y); the x axis on the funnel axis itself.
 HOPPER_HD inline Vec3 radial_unit(Vec3 p, Real rho) {
     return rho > 0 ? Vec3{p.x / rho, p.y / rho, 0} : Vec3{1, 0, 0};

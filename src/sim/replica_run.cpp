@@ -39,9 +39,7 @@ const Comm& ReplicaRun::serial_comm() {
 ReplicaRun::ReplicaRun(const SceneDesc& scene, std::unique_ptr<Backend> backend, uint32_t replica,
                        const Comm& comm)
     : m_scene(scene), m_backend(std::move(backend)), m_replica(replica), m_comm(comm),
-      m_pourer(scene, replica), m_energy_unit(make_sim_params(scene).energy_unit),
-      m_speed_limit(make_sim_params(scene).speed_limit),
-      m_wall_radius(scene.funnel_diameter / 2) {
+      m_pourer(scene, replica), m_params(make_sim_params(scene)) {
     SimState initial;
     initial.particles.rotation = derive_features(scene).friction;
     m_pourer.insert(initial.particles, -1e300);
@@ -81,7 +79,8 @@ void ReplicaRun::finish(EndReason reason) {
 void ReplicaRun::watchdog(const Observation& obs) const {
     const int64_t nonfinite = m_comm.sum(obs.nonfinite), escaped = m_comm.sum(obs.escaped);
     const Real fastest = m_comm.max(obs.max_speed);
-    if (nonfinite == 0 && escaped == 0 && fastest <= m_speed_limit) return;
+    const Real limit = m_params.speed_limit;
+    if (nonfinite == 0 && escaped == 0 && fastest <= limit) return;
     SimState state;
     m_backend->store(state);
     const ParticleStore& p = state.particles;
@@ -90,8 +89,8 @@ void ReplicaRun::watchdog(const Observation& obs) const {
     for (std::size_t i = 0; i < p.size() && listed < 5; ++i) {
         const Real v = norm(p.velocity[i]);
         const Vec3 x = p.position[i];
-        const bool outside = std::hypot(x.x, x.y) > m_wall_radius + p.radius[i];
-        if (!p.active[i] || (std::isfinite(v) && std::isfinite(norm(x)) && v <= m_speed_limit && !outside))
+        const bool outside = outside_cylinder(m_params.funnel, x, p.radius[i]);
+        if (!p.active[i] || (std::isfinite(v) && std::isfinite(norm(x)) && v <= limit && !outside))
             continue;
         culprits += fmt::format("\n  particle {} at ({:.6g}, {:.6g}, {:.6g}) m, speed {:.4g} m/s", p.id[i],
                                 p.position[i].x, p.position[i].y, p.position[i].z, v);
@@ -100,9 +99,10 @@ void ReplicaRun::watchdog(const Observation& obs) const {
     throw UnstableRun(fmt::format(
         "the run went unstable at step {} (t = {:.6f} s, {} stage): {} particle(s) with NaN or "
         "infinite values, {} outside the funnel wall, fastest {:.4g} m/s against the limit "
-        "{:.4g} m/s (10x the expected impact speed); reduce time_step (see hopper info){}",
+        "{:.4g} m/s (10x the expected impact speed or the free-fall speed over a diameter); "
+        "reduce time_step (see hopper info){}",
         m_stage.counters.step, time(), stage_name(m_stage.stage), nonfinite, escaped, fastest,
-        m_speed_limit, culprits));
+        limit, culprits));
 }
 
 void ReplicaRun::check(Observation& obs) {
@@ -123,7 +123,7 @@ void ReplicaRun::check(Observation& obs) {
         case Stage::Settle: {
             const int64_t active = m_comm.sum(obs.active);
             const Real energy = static_cast<Real>(m_comm.sum(obs.kinetic_energy)) *
-                                m_energy_unit;
+                                m_params.energy_unit;
             const bool calm = active > 0 && energy / active < m_scene.settle_kinetic_energy;
             const bool limit = (step - m_stage.pour_end_step) * dt >= m_scene.settle_max_time;
             if (!calm && !limit) break;

@@ -71,9 +71,7 @@ private:
     const Comm& m_comm;
     Pourer m_pourer;
     StageState m_stage;
-    Real m_energy_unit;
-    Real m_speed_limit;
-    Real m_wall_radius;
+    SimParams m_params;  ///< the scene's derived limits and units (energy unit, speed limit)
     Observation m_last{};
 };
 
