@@ -47,28 +47,25 @@ public:
         const int64_t n = static_cast<int64_t>(p.size());
         int64_t active = 0, in_funnel = 0, energy = 0, nonfinite = 0, escaped = 0;
         Real near = 0, top = -1e300, fastest = 0;
-        const Real r_obs2 = m_params.observe_radius * m_params.observe_radius;
-        const Real unit = m_params.energy_unit;
+        const Real unit = m_params.energy_unit, r_obs = m_params.observe_radius;
 #pragma omp parallel for reduction(+ : active, in_funnel, energy, nonfinite, escaped) \
     reduction(max : near, top, fastest) schedule(static)
         for (int64_t i = 0; i < n; ++i) {
             if (!p.active[i]) continue;
             ++active;
             if (!p.exited[i]) ++in_funnel;
-            const Real v2 = norm2(p.velocity[i]);
-            if (!std::isfinite(v2) || !std::isfinite(norm2(p.position[i]))) {
+            const Vec3 w = FS::kFriction ? p.omega[i] : Vec3{};
+            const ParticleObservation po = observe_particle(
+                m_params.funnel, p.position[i], p.velocity[i], w, p.radius[i], p.mass[i], unit, r_obs);
+            if (po.nonfinite) {
                 ++nonfinite;
                 continue;
             }
-            Real ke = 0.5 * p.mass[i] * v2;
-            if constexpr (FS::kFriction)
-                ke += 0.5 * sphere_inertia(p.mass[i], p.radius[i]) * norm2(p.omega[i]);
-            energy += std::llround(std::min(ke / unit, 1e15));  // exact integer sum
-            if (outside_cylinder(m_params.funnel, p.position[i], p.radius[i])) ++escaped;
-            const Real speed = std::sqrt(v2);
-            fastest = std::max(fastest, speed);
-            if (norm2(p.position[i]) < r_obs2) near = std::max(near, speed);
-            top = std::max(top, p.position[i].z);
+            energy += po.kinetic_energy;
+            escaped += po.escaped;
+            fastest = std::max(fastest, po.speed);
+            near = std::max(near, po.speed_near_orifice);
+            top = std::max(top, po.height);
         }
         Observation o;
         o.active = active;

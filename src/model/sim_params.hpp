@@ -1,6 +1,7 @@
 #pragma once
 #include "core/vec3.hpp"
 #include "physics/material.hpp"
+#include "physics/particle_forces.hpp"
 #include "physics/walls.hpp"
 #include "scene/scene.hpp"
 
@@ -23,5 +24,10 @@ struct SimParams {
 };
 
 SimParams make_sim_params(const SceneDesc& scene);
+
+/// The part of SimParams every particle's force sum needs.
+inline ForceParams force_params(const SimParams& p) {
+    return {p.particle_particle, p.particle_wall, p.gravity, p.dt};
+}
 
 }  // namespace hopper

@@ -5,6 +5,8 @@
 
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
+#include "sim/observation.hpp"
+#include "sim/stage_machine.hpp"
 #include "state/particle_store.hpp"
 
 namespace hopper {
@@ -13,26 +15,6 @@ namespace hopper {
 struct SimState {
     ParticleStore particles;
     ContactRows rows;
-};
-
-/// Counters a backend updates while stepping (integers only: exact whatever the thread count).
-struct StepCounters {
-    int64_t step = 0;             ///< steps taken since t = 0
-    int64_t exits = 0;            ///< particles counted out of the orifice so far
-    int64_t last_exit_step = -1;  ///< step of the latest exit
-    int64_t rebuilds = 0;         ///< neighbour rebuilds (diagnostic; never changes results)
-};
-
-/// Quantities the stage machine decides on, reduced in an order-independent way.
-struct Observation {
-    int64_t active = 0;              ///< particles not yet removed
-    int64_t in_funnel = 0;           ///< active and not yet counted out
-    int64_t kinetic_energy = 0;      ///< total kinetic energy in units of SimParams::energy_unit
-    Real max_speed_near_orifice = 0; ///< largest speed within observe_radius of the orifice
-    Real max_height = -1e300;        ///< highest centre
-    Real max_speed = 0;              ///< largest speed anywhere
-    int64_t nonfinite = 0;           ///< particles with a NaN or infinite position or velocity
-    int64_t escaped = 0;             ///< particles outside the cylinder wall
 };
 
 /// A backend advances the particles of a replica with the shared physics headers. The CPU

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "model/features.hpp"
 
 namespace hopper {
 
@@ -28,6 +29,11 @@ void Pourer::append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w) {
     ++m_inserted;
 }
 
+Real Pourer::clear_height() const {
+    if (m_scene.pour_mode != PourMode::Layers) return 1e300;  // one batch: nothing waits
+    return m_scene.pour_height - m_scene.diameter * (1 + 2 * kGapDiameters);
+}
+
 int64_t Pourer::insert(ParticleStore& store, Real highest) {
     if (done()) return 0;
     switch (m_scene.pour_mode) {
@@ -35,9 +41,37 @@ int64_t Pourer::insert(ParticleStore& store, Real highest) {
         case PourMode::Lattice: return insert_lattice(store);
         case PourMode::Layers: break;
     }
-    const Real clearance = m_scene.diameter * (1 + 2 * kGapDiameters);
-    if (highest > m_scene.pour_height - clearance) return 0;  // previous layer still in the way
+    if (highest > clear_height()) return 0;  // previous layer still in the way
     return insert_layer(store);
+}
+
+PourPlan Pourer::plan() const {
+    Pourer fresh(m_scene, m_replica);
+    PourPlan plan;
+    plan.particles.rotation = derive_features(m_scene).friction;
+    plan.particles.reserve(m_scene.count);
+    while (!fresh.done()) {
+        if (fresh.insert(plan.particles, -1e300) == 0)
+            throw RunError("the pour could not place a single particle on the insertion plane");
+        plan.layer_end.push_back(fresh.inserted());
+    }
+    plan.clear_height = clear_height();
+    return plan;
+}
+
+int64_t PourPlan::layers_in(int64_t inserted) const {
+    int64_t k = 0;
+    while (k < layers() && layer_end[k] <= inserted) ++k;
+    return k;
+}
+
+void PourPlan::append_layer(int64_t k, ParticleStore& store) const {
+    const ParticleStore& p = particles;
+    for (int64_t i = k > 0 ? layer_end[k - 1] : 0; i < layer_end[k]; ++i) {
+        store.append(p.id[i], p.position[i], p.velocity[i], p.rotation ? p.omega[i] : Vec3{},
+                     p.radius[i], p.mass[i], Vec3{});
+        store.force.back() = p.force[i];
+    }
 }
 
 int64_t Pourer::insert_layer(ParticleStore& store) {

@@ -1,11 +1,26 @@
 #pragma once
 #include <cstdint>
+#include <vector>
 
 #include "scene/funnel_shape.hpp"
 #include "scene/scene.hpp"
 #include "state/particle_store.hpp"
 
 namespace hopper {
+
+/// Every particle of one replica's pour, generated up front, in id order, split into the
+/// batches that enter together (layers; one batch for lattice and given particles).
+struct PourPlan {
+    ParticleStore particles;          ///< at their insertion state, force = weight
+    std::vector<int64_t> layer_end;   ///< particles [layer_end[k-1], layer_end[k]) form batch k
+    Real clear_height = 0;            ///< batch k > 0 enters once every centre is below this
+
+    int64_t layers() const { return static_cast<int64_t>(layer_end.size()); }
+    /// Batches wholly inserted when `inserted` particles are in (a restart's count).
+    int64_t layers_in(int64_t inserted) const;
+    /// Appends batch k to `store`.
+    void append_layer(int64_t k, ParticleStore& store) const;
+};
 
 /// Generates the particles of the pour stage. Every position and velocity is a pure function
 /// of (seed, replica, particle id, attempt) through the counter-based RNG, so a replica's pile
@@ -23,6 +38,12 @@ public:
     /// Appends the next batch (a layer, or everything for Lattice/Given) if there is room:
     /// `highest` is the highest active centre. Returns how many particles entered.
     int64_t insert(ParticleStore& store, Real highest);
+
+    /// The whole pour of this replica (the same particles, in the same batches, as inserting
+    /// batch by batch).
+    PourPlan plan() const;
+    /// Height below which every centre must be for the next layer to enter.
+    Real clear_height() const;
 
     static constexpr int kMaxAttempts = 40;
 

@@ -36,44 +36,49 @@ const Comm& ReplicaRun::serial_comm() {
     return comm;
 }
 
+StageRules make_stage_rules(const SceneDesc& scene, const SimParams& params) {
+    StageRules r;
+    r.dt = scene.time_step;
+    r.run_settle = scene.run_settle;
+    r.run_discharge = scene.run_discharge;
+    r.pour_clear_height = Pourer(scene, 0).clear_height();
+    r.settle_kinetic_energy = scene.settle_kinetic_energy;
+    r.settle_max_time = scene.settle_max_time;
+    r.clog_window = scene.clog_window;
+    r.clog_speed = scene.clog_speed;
+    r.discharge_time_limit = scene.discharge_time_limit;
+    r.energy_unit = params.energy_unit;
+    return r;
+}
+
 ReplicaRun::ReplicaRun(const SceneDesc& scene, std::unique_ptr<Backend> backend, uint32_t replica,
                        const Comm& comm)
     : m_scene(scene), m_backend(std::move(backend)), m_replica(replica), m_comm(comm),
-      m_pourer(scene, replica), m_params(make_sim_params(scene)) {
+      m_plan(Pourer(scene, replica).plan()), m_params(make_sim_params(scene)),
+      m_rules(make_stage_rules(scene, m_params)) {
     SimState initial;
     initial.particles.rotation = derive_features(scene).friction;
-    m_pourer.insert(initial.particles, -1e300);
-    m_stage.inserted = m_pourer.inserted();
+    m_plan.append_layer(0, initial.particles);
+    m_layers_in = 1;
+    m_stage.inserted = m_plan.layer_end[0];
     m_backend->load(initial);
 }
 
 void ReplicaRun::restore(const StageState& stage, const SimState& state) {
     m_stage = stage;
-    m_pourer.set_inserted(stage.inserted);
+    m_layers_in = m_plan.layers_in(stage.inserted);
     m_backend->set_baffle(true);
     m_backend->load(state);
     m_backend->set_baffle(stage.baffle_closed);
 }
 
-void ReplicaRun::insert_particles(Real highest) {
+void ReplicaRun::insert_next_layer() {
     SimState state;
     m_backend->store(state);
-    if (m_pourer.insert(state.particles, highest) == 0) return;
-    m_stage.inserted = m_pourer.inserted();
+    m_plan.append_layer(m_layers_in, state.particles);
+    m_stage.inserted = m_plan.layer_end[m_layers_in];
+    ++m_layers_in;
     m_backend->load(state);
-}
-
-void ReplicaRun::open_baffle() {
-    m_backend->set_baffle(false);
-    m_stage.baffle_closed = false;
-    m_stage.open_step = m_stage.counters.step;
-    m_stage.exits_at_open = m_stage.counters.exits;
-    m_stage.stage = Stage::Discharge;
-}
-
-void ReplicaRun::finish(EndReason reason) {
-    m_stage.reason = reason;
-    m_stage.stage = Stage::Done;
 }
 
 void ReplicaRun::watchdog(const Observation& obs) const {
@@ -107,48 +112,16 @@ void ReplicaRun::watchdog(const Observation& obs) const {
 
 void ReplicaRun::check(Observation& obs) {
     watchdog(obs);
-    const int64_t step = m_stage.counters.step;
-    const Real dt = m_scene.time_step;
-    switch (m_stage.stage) {
-        case Stage::Pour:
-            if (!m_pourer.done()) {
-                insert_particles(m_comm.max(obs.max_height));
-                if (!m_pourer.done()) break;
-            }
-            m_stage.pour_end_step = step;
-            if (m_scene.run_settle) m_stage.stage = Stage::Settle;
-            else if (m_scene.run_discharge) open_baffle();
-            else finish(EndReason::StagesDone);
-            break;
-        case Stage::Settle: {
-            const int64_t active = m_comm.sum(obs.active);
-            const Real energy = static_cast<Real>(m_comm.sum(obs.kinetic_energy)) *
-                                m_params.energy_unit;
-            const bool calm = active > 0 && energy / active < m_scene.settle_kinetic_energy;
-            const bool limit = (step - m_stage.pour_end_step) * dt >= m_scene.settle_max_time;
-            if (!calm && !limit) break;
-            m_stage.settled = calm;
-            if (m_scene.run_discharge) open_baffle();
-            else finish(EndReason::StagesDone);
-            break;
-        }
-        case Stage::Discharge: {
-            if (m_comm.sum(obs.in_funnel) == 0) {
-                finish(EndReason::Emptied);
-                break;
-            }
-            const int64_t quiet_since = std::max(m_stage.counters.last_exit_step, m_stage.open_step);
-            const bool silent = (step - quiet_since) * dt >= m_scene.clog_window;
-            if (silent && m_comm.max(obs.max_speed_near_orifice) < m_scene.clog_speed) {
-                finish(EndReason::Clogged);
-                break;
-            }
-            if ((step - m_stage.open_step) * dt >= m_scene.discharge_time_limit)
-                finish(EndReason::TimeLimit);
-            break;
-        }
-        case Stage::Done: break;
-    }
+    // totals over every rank: what the stage machine decides on
+    Observation total = obs;
+    total.active = m_comm.sum(obs.active);
+    total.in_funnel = m_comm.sum(obs.in_funnel);
+    total.kinetic_energy = m_comm.sum(obs.kinetic_energy);
+    total.max_height = m_comm.max(obs.max_height);
+    total.max_speed_near_orifice = m_comm.max(obs.max_speed_near_orifice);
+    const StageDecision d = stage_update(m_rules, m_stage, total, m_plan.layers() - m_layers_in);
+    if (d.insert_layer) insert_next_layer();
+    if (d.open_baffle) m_backend->set_baffle(false);
 }
 
 ReplicaResult ReplicaRun::run(const RunHooks& hooks) {
@@ -167,15 +140,15 @@ ReplicaResult ReplicaRun::run(const RunHooks& hooks) {
         if (hooks.on_checkpoint && m_stage.stage != Stage::Done) hooks.on_checkpoint(m_stage, *m_backend);
     }
     const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
-    return result(wall.count());
+    return make_result(m_stage, m_scene.time_step, m_scene.seed, m_replica,
+                       m_comm.sum(m_last.in_funnel), wall.count());
 }
 
-ReplicaResult ReplicaRun::result(Real wall_seconds) const {
-    const Real dt = m_scene.time_step;
-    const StageState& s = m_stage;
+ReplicaResult make_result(const StageState& s, Real dt, uint64_t seed, int64_t replica,
+                          int64_t in_funnel, Real wall_seconds) {
     ReplicaResult r;
-    r.seed = m_scene.seed;
-    r.replica = m_replica;
+    r.seed = seed;
+    r.replica = replica;
     r.reason = s.reason;
     r.censored = s.reason == EndReason::Emptied || s.reason == EndReason::TimeLimit;
     r.steps = s.counters.step;
@@ -191,7 +164,7 @@ ReplicaResult ReplicaRun::result(Real wall_seconds) const {
     } else {
         r.settle_time = (s.counters.step - pour_end) * dt;
     }
-    r.particles_remaining = m_comm.sum(m_last.in_funnel);
+    r.particles_remaining = in_funnel;
     r.wall_seconds = wall_seconds;
     return r;
 }

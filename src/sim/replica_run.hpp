@@ -7,23 +7,11 @@
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
 #include "sim/comm.hpp"
+#include "sim/stage_machine.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_result.hpp"
 
 namespace hopper {
-
-/// The stage machine's own state: with the SimState it is all a checkpoint needs.
-struct StageState {
-    Stage stage = Stage::Pour;
-    StepCounters counters;
-    int64_t inserted = 0;          ///< particles poured so far
-    int64_t pour_end_step = -1;
-    int64_t open_step = -1;
-    int64_t exits_at_open = 0;
-    bool baffle_closed = true;
-    bool settled = false;
-    EndReason reason = EndReason::None;
-};
 
 /// Hooks for output; the stage machine itself does no I/O.
 struct RunHooks {
@@ -60,19 +48,26 @@ public:
 private:
     void check(Observation& obs);
     void watchdog(const Observation& obs) const;
-    void insert_particles(Real highest);
-    void open_baffle();
-    void finish(EndReason reason);
-    ReplicaResult result(Real wall_seconds) const;
+    void insert_next_layer();
 
     const SceneDesc& m_scene;
     std::unique_ptr<Backend> m_backend;
     uint32_t m_replica;
     const Comm& m_comm;
-    Pourer m_pourer;
+    PourPlan m_plan;
+    int64_t m_layers_in = 0;  ///< pour batches inserted
     StageState m_stage;
     SimParams m_params;  ///< the scene's derived limits and units (energy unit, speed limit)
+    StageRules m_rules;
     Observation m_last{};
 };
+
+/// The stage rules of a scene (shared by every backend's stage machine).
+StageRules make_stage_rules(const SceneDesc& scene, const SimParams& params);
+
+/// The result row of a replica whose stage machine ended in `s`; `in_funnel` is the last
+/// observed count of particles still in the funnel.
+ReplicaResult make_result(const StageState& s, Real dt, uint64_t seed, int64_t replica,
+                          int64_t in_funnel, Real wall_seconds);
 
 }  // namespace hopper

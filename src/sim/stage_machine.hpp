@@ -1,0 +1,115 @@
+#pragma once
+#include <cstdint>
+
+#include "core/host_device.hpp"
+#include "sim/observation.hpp"
+#include "sim/replica_result.hpp"
+
+namespace hopper {
+
+/// Counters a backend updates while stepping (integers only: exact whatever the thread count).
+struct StepCounters {
+    int64_t step = 0;             ///< steps taken since t = 0
+    int64_t exits = 0;            ///< particles counted out of the orifice so far
+    int64_t last_exit_step = -1;  ///< step of the latest exit
+    int64_t rebuilds = 0;         ///< neighbour rebuilds (diagnostic; never changes results)
+};
+
+/// The stage machine's own state: with the particles and contact rows it is all a checkpoint
+/// needs. Plain data, so a CUDA backend keeps one per replica on the device.
+struct StageState {
+    Stage stage = Stage::Pour;
+    StepCounters counters;
+    int64_t inserted = 0;          ///< particles poured so far
+    int64_t pour_end_step = -1;
+    int64_t open_step = -1;
+    int64_t exits_at_open = 0;
+    bool baffle_closed = true;
+    bool settled = false;
+    EndReason reason = EndReason::None;
+};
+
+/// The scene's stage rules (study.md "Procedure of one replica"), derived once.
+struct StageRules {
+    Real dt = 0;
+    bool run_settle = true;
+    bool run_discharge = true;
+    Real pour_clear_height = 0;      ///< the next layer enters once every centre is below this
+    Real settle_kinetic_energy = 0;  ///< per particle [J]
+    Real settle_max_time = 0;
+    Real clog_window = 0;
+    Real clog_speed = 0;
+    Real discharge_time_limit = 0;
+    Real energy_unit = 0;            ///< of Observation::kinetic_energy [J]
+};
+
+/// What the caller must do after a stage update.
+struct StageDecision {
+    bool insert_layer = false;  ///< append the next pour layer
+    bool open_baffle = false;   ///< remove the baffle (drop its histories)
+};
+
+/// One check of the stage machine, from totals over the whole replica (all ranks): pour
+/// (insert the next layer when the plane is clear) -> settle (kinetic energy per particle below
+/// the threshold, or the time limit) -> discharge until the first clog (no exit for clog_window
+/// and everything near the orifice slower than clog_speed), the funnel empties, or the time
+/// limit. `layers_left` counts the pour layers not yet inserted. The CPU stage machine and the
+/// CUDA backend's device-side one both call this, so they take the same decisions.
+HOPPER_HD inline StageDecision stage_update(const StageRules& r, StageState& s,
+                                            const Observation& o, int64_t layers_left) {
+    StageDecision d;
+    const int64_t step = s.counters.step;
+    auto finish = [&](EndReason reason) {
+        s.reason = reason;
+        s.stage = Stage::Done;
+    };
+    auto open = [&] {
+        d.open_baffle = true;
+        s.baffle_closed = false;
+        s.open_step = step;
+        s.exits_at_open = s.counters.exits;
+        s.stage = Stage::Discharge;
+    };
+    switch (s.stage) {
+        case Stage::Pour:
+            if (layers_left > 0) {
+                if (o.max_height > r.pour_clear_height) break;  // previous layer still in the way
+                d.insert_layer = true;
+                if (layers_left > 1) break;
+            }
+            s.pour_end_step = step;
+            if (r.run_settle) s.stage = Stage::Settle;
+            else if (r.run_discharge) open();
+            else finish(EndReason::StagesDone);
+            break;
+        case Stage::Settle: {
+            const Real energy = static_cast<Real>(o.kinetic_energy) * r.energy_unit;
+            const bool calm = o.active > 0 && energy / o.active < r.settle_kinetic_energy;
+            const bool limit = (step - s.pour_end_step) * r.dt >= r.settle_max_time;
+            if (!calm && !limit) break;
+            s.settled = calm;
+            if (r.run_discharge) open();
+            else finish(EndReason::StagesDone);
+            break;
+        }
+        case Stage::Discharge: {
+            if (o.in_funnel == 0) {
+                finish(EndReason::Emptied);
+                break;
+            }
+            const int64_t last = s.counters.last_exit_step;
+            const int64_t quiet_since = last > s.open_step ? last : s.open_step;
+            const bool silent = (step - quiet_since) * r.dt >= r.clog_window;
+            if (silent && o.max_speed_near_orifice < r.clog_speed) {
+                finish(EndReason::Clogged);
+                break;
+            }
+            if ((step - s.open_step) * r.dt >= r.discharge_time_limit) finish(EndReason::TimeLimit);
+            break;
+        }
+        case Stage::Done: break;
+    }
+    return d;
+}
+
+}  // namespace hopper
