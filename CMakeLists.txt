@@ -10,16 +10,42 @@ endif()
 
 # Options (docs/architecture.md "Build"). An option that is ON and cannot be satisfied is an
 # error, never silently dropped.
-option(DEM_ENABLE_CUDA "Build the CUDA backend (cuda/)" OFF)
+set(DEM_ENABLE_CUDA AUTO CACHE STRING "Build the CUDA backend (cuda/): AUTO (when nvcc is found), ON or OFF")
+option(DEM_CUDA_FMAD "Let nvcc contract multiply-adds (off: GPU doubles round as the CPU's, bit for bit)" OFF)
+option(DEM_SKIP_GPU_TESTS "Skip the CUDA backend tests (CI has no GPU); without it they fail when no GPU is found" OFF)
 option(DEM_ENABLE_MPI "Build the MPI Comm and domain decomposition (mpi/)" OFF)
 option(DEM_ENABLE_HDF5 "HDF5 results, snapshots and checkpoints" ON)
 option(DEM_ENABLE_METIS "METIS graph decomposition (mpi/)" OFF)
 option(DEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 
-if(DEM_ENABLE_CUDA)
-  message(FATAL_ERROR "DEM_ENABLE_CUDA=ON: the CUDA backend is not part of this version yet "
-                      "(cuda/README.md); configure with -DDEM_ENABLE_CUDA=OFF")
+# CUDA: AUTO builds it when nvcc is found (also at the toolkit's usual place, /usr/local/cuda)
+set(HOPPER_WITH_CUDA OFF)
+if(NOT DEM_ENABLE_CUDA STREQUAL "OFF")
+  if(NOT CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    set(HOPPER_WITH_CUDA ON)
+  elseif(DEM_ENABLE_CUDA)
+    message(FATAL_ERROR "DEM_ENABLE_CUDA=ON but no CUDA compiler was found; install the CUDA "
+                        "toolkit or set CMAKE_CUDA_COMPILER")
+  endif()
 endif()
+if(HOPPER_WITH_CUDA)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 90)
+  endif()
+  enable_language(CUDA)
+  # CMake before 3.26 knows no C++20 flag for nvcc (12+ has it)
+  if(NOT CMAKE_CUDA20_STANDARD_COMPILE_OPTION)
+    set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION "-std=c++20")
+    set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
+  endif()
+  find_package(CUDAToolkit REQUIRED)
+endif()
+message(STATUS "hopper: CUDA backend ${HOPPER_WITH_CUDA}")
 if(DEM_ENABLE_MPI OR DEM_ENABLE_METIS)
   message(FATAL_ERROR "DEM_ENABLE_MPI/DEM_ENABLE_METIS=ON: the MPI decomposition is not part of "
                       "this version yet (mpi/README.md); configure with them OFF")
@@ -35,7 +61,10 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No contraction of a*b+c into FMA on the host either: the CPU and GPU round alike.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
+                    $<$<COMPILE_LANGUAGE:CXX>:-Wno-unused-parameter>
+                    $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 
 add_library(hopper_core STATIC
   src/scene/yaml_reader.cpp
@@ -47,6 +76,8 @@ add_library(hopper_core STATIC
   src/state/particle_store.cpp
   src/cpu/contact_rows_builder.cpp
   src/cpu/cpu_backend.cpp
+  src/cpu/cpu_replica_pool.cpp
+  src/sim/backend_factory.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp
   src/sim/progress.cpp
@@ -63,6 +94,20 @@ target_compile_definitions(hopper_core PUBLIC HOPPER_VERSION="${PROJECT_VERSION}
 target_include_directories(hopper_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hopper_core PUBLIC OpenMP::OpenMP_CXX yaml-cpp fmt::fmt CLI11::CLI11
                                          ${HDF5_C_LIBRARIES})
+if(HOPPER_WITH_CUDA)
+  # The CUDA backend: its own object library, linked into hopper_core.
+  add_library(hopper_cuda OBJECT cuda/device_engine.cu cuda/cuda_backend.cu
+                                 cuda/cuda_replica_pool.cu)
+  target_include_directories(hopper_cuda PRIVATE src ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(hopper_cuda PRIVATE HOPPER_WITH_CUDA)
+  set_target_properties(hopper_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
+  if(NOT DEM_CUDA_FMAD)
+    target_compile_options(hopper_cuda PRIVATE --fmad=false)
+  endif()
+  target_sources(hopper_core PRIVATE $<TARGET_OBJECTS:hopper_cuda>)
+  target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_CUDA)
+  target_link_libraries(hopper_core PUBLIC CUDA::cudart)
+endif()
 
 add_executable(hopper src/app/main.cpp)
 target_link_libraries(hopper PRIVATE hopper_core)

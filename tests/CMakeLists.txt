@@ -31,6 +31,11 @@ hopper_test(validation_tests LABEL validation SOURCES
   validation/test_impacts.cpp
   validation/test_energy.cpp
   validation/test_contact_mechanics.cpp)
+hopper_test(backend_tests LABEL backend SOURCES
+  backend/test_backends.cpp)
+if(DEM_SKIP_GPU_TESTS)
+  target_compile_definitions(backend_tests PRIVATE HOPPER_SKIP_GPU_TESTS)
+endif()
 hopper_test(e2e_tests LABEL e2e SOURCES
   e2e/test_hopper_run.cpp
   e2e/test_cli.cpp)

@@ -6,6 +6,7 @@
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
+#include "sim/backend_factory.hpp"
 #include "sim/pour.hpp"
 
 namespace hopper::test {
@@ -27,9 +28,10 @@ struct Engine {
     std::unique_ptr<Backend> backend;
     StepCounters counters;
 
-    explicit Engine(const SceneDesc& s, bool baffle_closed = true)
+    explicit Engine(const SceneDesc& s, bool baffle_closed = true,
+                    BackendKind kind = BackendKind::Cpu)
         : scene(s), params(make_sim_params(s)),
-          backend(make_cpu_backend(derive_features(s), params)) {
+          backend(make_backend(kind, derive_features(s), params)) {
         SimState state;
         state.particles.rotation = derive_features(s).friction;
         Pourer pourer(scene, 0);

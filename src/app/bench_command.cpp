@@ -10,6 +10,7 @@
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
 #include "sim/backend.hpp"
+#include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 
 namespace hopper {
@@ -32,7 +33,7 @@ Timing time_steps(Backend& backend, StepCounters& c, int64_t steps) {
 }
 
 /// The settled pile of the scene (its own pour and settle stages), cached in `path`.
-SimState settled_pile(const SceneDesc& scene, const std::string& path) {
+SimState settled_pile(const SceneDesc& scene, const std::string& path, BackendKind kind) {
     if (std::filesystem::exists(path)) {
         try {
             return read_checkpoint(path, scene).state;
@@ -44,7 +45,7 @@ SimState settled_pile(const SceneDesc& scene, const std::string& path) {
     pour.run_discharge = false;
     fmt::print("# pouring and settling the pile once (cached in {}) ...\n", path);
     std::fflush(stdout);
-    ReplicaRun run(pour, make_cpu_backend(derive_features(pour), make_sim_params(pour)));
+    ReplicaRun run(pour, make_backend(kind, derive_features(pour), make_sim_params(pour)));
     const ReplicaResult r = run.run();
     SimState state;
     run.backend().store(state);
@@ -77,17 +78,89 @@ double coordination(const SimState& s) {
     return static_cast<double>(touching) / std::max<std::size_t>(p.size(), 1);
 }
 
+/// Listed partners per particle (rows include non-touching pairs within the skin).
+double listed_per_particle(const SimState& s) {
+    return static_cast<double>(s.rows.partner.size()) / std::max<std::size_t>(s.particles.size(), 1);
+}
+
+/// The fewest bytes of device memory one particle-step moves with the CUDA backend's layout,
+/// in double precision with friction (each array read or written once per kernel; partners'
+/// fields assumed to come from cache): kick+drift reads x, v, f, omega, torque, the reference
+/// position, mass, radius and two flag bytes and writes x, v, omega (234 B); the force kernel
+/// reads the cell-order index, its own x, v, omega, radius, mass and row length, reads and
+/// writes the three wall histories, writes force and torque (293 B), and per listed partner
+/// reads its index and reads and writes the tangential history (52 B); the second half kick
+/// reads v, omega, f, torque, mass, radius and writes v, omega (161 B).
+double bytes_per_particle_step(double listed) { return 234 + 293 + 161 + 52 * listed; }
+
+/// GPU tables: one scene on the Backend interface (settling and discharge), then the replica
+/// pool's throughput for each pool size.
+void bench_cuda(const BenchOptions& o, const SceneDesc& base, const SimState& pile) {
+    fmt::print("# card: {}\n", cuda_device_name());
+    fmt::print("\n## one scene ({} particles), CUDA graphs, double\n\n", pile.particles.size());
+    fmt::print("| variant | stage | particles | contacts/particle | rebuilds/1000 steps | us/step "
+               "| particle-steps/s |\n|---|---|---|---|---|---|---|\n");
+    for (const bool friction : {true, false}) {
+        SceneDesc scene = base;
+        if (!friction) scene.particle.friction = scene.wall.friction = 0;
+        const SimState start = friction ? pile : without_friction(pile);
+        auto backend = make_backend(BackendKind::Cuda, derive_features(scene), make_sim_params(scene));
+        backend->load(start);
+        StepCounters c;
+        backend->advance(o.warmup_steps, c);
+        SimState now;
+        backend->store(now);
+        const double z_settle = coordination(now);
+        const Timing settle = time_steps(*backend, c, o.steps);
+        backend->set_baffle(false);
+        backend->advance(o.discharge_lead_steps, c);
+        backend->store(now);
+        const double z_discharge = coordination(now);
+        const Timing discharge = time_steps(*backend, c, o.steps);
+        const char* name = friction ? "friction" : "frictionless";
+        for (const auto& [stage, t, z] : {std::tuple{"settling", settle, z_settle},
+                                          std::tuple{"discharge", discharge, z_discharge}})
+            fmt::print("| {} | {} | {} | {:.2f} | {:.1f} | {:.2f} | {:.3e} |\n", name, stage,
+                       t.particles, z, t.rebuilds_per_1000, t.us_per_step, t.particle_steps_per_s);
+        std::fflush(stdout);
+    }
+    const double listed = listed_per_particle(pile);
+    const double bytes = bytes_per_particle_step(listed);
+    fmt::print("\n## replica pool, settled pile in every slot, friction, double\n\n"
+               "# {:.1f} listed partners per particle: at least {:.0f} bytes per particle-step\n\n",
+               listed, bytes);
+    fmt::print("| replicas | particles | us/step | particle-steps/s | GB/s at least |\n"
+               "|---|---|---|---|---|\n");
+    for (const int R : o.replicas) {
+        auto pool = make_replica_pool(BackendKind::Cuda, base, R);
+        pool->load_all(pile, /*baffle_closed=*/true);
+        pool->advance_all(o.warmup_steps);
+        const auto t0 = std::chrono::steady_clock::now();
+        pool->advance_all(o.steps);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double pss = static_cast<double>(R) * pile.particles.size() * o.steps / s;
+        fmt::print("| {} | {} | {:.2f} | {:.3e} | {:.0f} |\n", R, R * pile.particles.size(),
+                   1e6 * s / o.steps, pss, pss * bytes / 1e9);
+        std::fflush(stdout);
+    }
+}
+
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
     const SceneDesc base = load_scene(o.scene);
+    const BackendKind kind = parse_backend(o.backend);
     const std::string pile_path = o.pile.empty()
         ? std::filesystem::path(o.scene).stem().string() + ".pile.h5" : o.pile;
-    fmt::print("# hopper CPU benchmark: {} ({} particles, D = {:.2f} d, theta = {:g} deg, "
+    fmt::print("# hopper {} benchmark: {} ({} particles, D = {:.2f} d, theta = {:g} deg, "
                "dt = {:.1e} s, double)\n",
-               o.scene, base.count, base.orifice_diameter / base.diameter, base.cone_angle_deg,
-               base.time_step);
-    const SimState pile = settled_pile(base, pile_path);
+               backend_name(kind), o.scene, base.count, base.orifice_diameter / base.diameter,
+               base.cone_angle_deg, base.time_step);
+    const SimState pile = settled_pile(base, pile_path, kind);
+    if (kind == BackendKind::Cuda) {
+        bench_cuda(o, base, pile);
+        return 0;
+    }
     fmt::print("# settling: {} untimed + {} timed steps on the settled pile; discharge: {} steps "
                "after opening, then {} timed\n",
                o.warmup_steps, o.steps, o.discharge_lead_steps, o.steps);

@@ -12,6 +12,10 @@ struct RunOptions {
     std::string restart;           ///< checkpoint to continue from
     bool quiet = false;
     bool overwrite = false;        ///< replace an existing results file
+    std::string backend = "cpu";   ///< cpu | cuda
+    int replicas = 1;              ///< replicas first .. first+replicas-1 of the scene's seed
+    int first_replica = 0;
+    int pool_size = 0;             ///< replicas advanced at once (0: all of them, at most 1024)
 };
 int run_command(const RunOptions& options);
 
@@ -24,6 +28,8 @@ struct BenchOptions {
     int64_t steps = 3000;
     int64_t discharge_lead_steps = 20000;  ///< steps after opening before discharge is timed
     std::string pile;  ///< cached settled pile; default <scene stem>.pile.h5
+    std::string backend = "cpu";
+    std::vector<int> replicas = {1, 8, 64, 256, 1024};  ///< pool sizes (CUDA)
 };
 int bench_command(const BenchOptions& options);
 

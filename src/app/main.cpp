@@ -28,6 +28,17 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--quiet,-q", run.quiet, "no progress line");
     run_cmd->add_flag("--overwrite", run.overwrite, "replace the results file if it exists");
+    run_cmd->add_option("--backend,-b", run.backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+    run_cmd->add_option("--replicas,-r", run.replicas,
+                        "run R replicas of the scene's seed (indices from --first-replica), each to its first clog, one "
+                        "result row each")
+        ->check(CLI::PositiveNumber);
+    run_cmd->add_option("--first-replica", run.first_replica,
+                        "index of the first replica (to split an ensemble over several runs)")
+        ->check(CLI::NonNegativeNumber);
+    run_cmd->add_option("--pool-size", run.pool_size,
+                        "replicas advanced at once (default: all of them, at most 1024)")
+        ->check(CLI::NonNegativeNumber);
 
     std::string info_scene;
     CLI::App* info_cmd = app.add_subcommand("info", "print the derived feature set, the time-step "
@@ -35,8 +46,11 @@ int main(int argc, char** argv) {
     info_cmd->add_option("scene", info_scene, "scene file")->required();
 
     BenchOptions bench;
-    CLI::App* bench_cmd = app.add_subcommand("bench", "CPU benchmark table: settling and discharge "
-                                                      "of a scene, with and without friction");
+    CLI::App* bench_cmd = app.add_subcommand("bench", "benchmark tables: settling and discharge of "
+                                                      "a scene (CPU: with and without friction; "
+                                                      "CUDA: also the replica pool)");
+    bench_cmd->add_option("--backend,-b", bench.backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+    bench_cmd->add_option("--replicas", bench.replicas, "replica pool sizes to time (cuda)");
     bench_cmd->add_option("--scene", bench.scene, "scene to benchmark")->check(CLI::ExistingFile);
     bench_cmd->add_option("--threads", bench.threads, "thread counts to compare");
     bench_cmd->add_option("--steps", bench.steps, "timed steps per measurement");

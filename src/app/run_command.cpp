@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 
 #include "app/commands.hpp"
@@ -9,6 +11,7 @@
 #include "io/results_file.hpp"
 #include "io/snapshot_writer.hpp"
 #include "model/timestep_analysis.hpp"
+#include "sim/backend_factory.hpp"
 #include "sim/progress.hpp"
 #include "sim/replica_run.hpp"
 
@@ -17,6 +20,50 @@ namespace hopper {
 void set_threads(int threads) {
     if (threads > 0) omp_set_num_threads(threads);
 }
+
+namespace {
+
+void print_row(const ReplicaResult& r) {
+    if (r.reason == EndReason::Clogged)
+        fmt::print("replica {}: avalanche size s = {} (clogged {:.4f} s after opening)\n",
+                   r.replica, r.avalanche_size, r.clog_time);
+    else
+        fmt::print("replica {}: {} after {} particles out{}\n", r.replica,
+                   end_reason_name(r.reason), r.avalanche_size, r.censored ? " (censored)" : "");
+}
+
+/// `--replicas R`: replicas 0..R-1 of the scene's seed through a replica pool, each row
+/// written as soon as its replica ends.
+int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& features,
+                 BackendKind kind, const std::string& out) {
+    if (o.checkpoint_every > 0 || !o.restart.empty())
+        throw RunError("--checkpoint-every and --restart work with a single replica; drop "
+                       "--replicas");
+    const int slots = o.pool_size > 0 ? std::min(o.pool_size, o.replicas) : std::min(o.replicas, 1024);
+    ResultsFile results(out, scene, features, /*reopen=*/false);
+    auto pool = make_replica_pool(kind, scene, slots);
+    std::vector<ReplicaJob> jobs;
+    for (int r = 0; r < o.replicas; ++r)
+        jobs.push_back({&scene, static_cast<uint32_t>(o.first_replica + r)});
+    const auto start = std::chrono::steady_clock::now();
+    int done = 0;
+    pool->run(jobs, [&](const ReplicaJob&, const ReplicaResult& r) {
+        results.append(r);
+        ++done;
+        if (!o.quiet) {
+            print_row(r);
+            const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            fmt::print(stderr, "{} of {} replicas done, {:.0f} replicas/hour ({} backend, {} slots)\n",
+                       done, o.replicas, 3600 * done / std::max(s, 1e-9), pool->name(), slots);
+        }
+    });
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    fmt::print("{} replicas in {:.1f} s wall on the {} backend ({} at a time); results in {}\n",
+               o.replicas, s, pool->name(), slots, out);
+    return kExitOk;
+}
+
+}  // namespace
 
 int run_command(const RunOptions& o) {
     set_threads(o.threads);
@@ -41,7 +88,12 @@ int run_command(const RunOptions& o) {
 
     const Features features = derive_features(scene);
     const SimParams params = make_sim_params(scene);
-    ReplicaRun replica(scene, make_cpu_backend(features, params));
+    const BackendKind kind = parse_backend(o.backend);
+    if (kind == BackendKind::Cuda && cuda_device_count() == 0)
+        throw RunError("--backend cuda: no CUDA device is visible (check nvidia-smi and "
+                       "CUDA_VISIBLE_DEVICES)");
+    if (o.replicas > 1 || o.first_replica > 0) return run_replicas(o, scene, features, kind, out);
+    ReplicaRun replica(scene, make_backend(kind, features, params));
     if (!o.restart.empty()) {
         const Checkpoint ck = read_checkpoint(o.restart, scene);
         replica.restore(ck.stage, ck.state);

@@ -33,6 +33,13 @@ SimParams make_sim_params(const SceneDesc& s) {
     // nothing in a funnel moves ten times faster than the fastest expected impact (or than
     // the free-fall speed over a diameter, for scenes that start at rest)
     p.speed_limit = 10 * std::max(expected_impact_speed(s), std::sqrt(s.gravity * s.diameter));
+    p.capacity = s.count;
+    p.grid_bottom = p.removal_z - s.diameter;
+    p.grid_top = s.pour_height + 2 * s.diameter;
+    for (const GivenParticle& g : s.given) {
+        p.grid_bottom = std::min(p.grid_bottom, g.position.z - s.diameter);
+        p.grid_top = std::max(p.grid_top, g.position.z + 2 * s.diameter);
+    }
     return p;
 }
 

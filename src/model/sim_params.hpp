@@ -21,6 +21,9 @@ struct SimParams {
     Real observe_radius = 0;  ///< "near the orifice": within this distance of its centre
     Real energy_unit = 0;     ///< fixed-point unit of kinetic-energy sums [J]
     Real speed_limit = 0;     ///< a faster particle means the run went unstable [m/s]
+    int64_t capacity = 0;     ///< particles of one replica (ids run from 0 to capacity - 1)
+    Real grid_bottom = 0;     ///< the GPU cell grid spans z from here ... [m]
+    Real grid_top = 0;        ///< ... to here (centres outside are clamped into it)
 };
 
 SimParams make_sim_params(const SceneDesc& scene);

@@ -1,0 +1,86 @@
+#include <algorithm>
+#include <memory>
+
+#include "cuda/device_engine.hpp"
+#include "sim/backend_factory.hpp"
+
+namespace hopper {
+
+namespace {
+
+/// The Backend interface on the GPU: one host-driven slot of a DeviceEngine (the stage
+/// machine runs on the host, in ReplicaRun). Used by `hopper run` for a single replica, by
+/// checkpoints and snapshots, and by the backend tests shared with the CPU.
+template <class FS>
+class CudaBackend final : public Backend {
+public:
+    explicit CudaBackend(const SimParams& params) : m_params(params) {}
+
+    std::string name() const override { return "cuda"; }
+
+    void load(const SimState& state) override {
+        int64_t needed = m_params.capacity;
+        for (int64_t id : state.particles.id) needed = std::max(needed, id + 1);
+        if (!m_engine || needed > m_engine->capacity()) {
+            SimParams p = m_params;
+            p.capacity = needed;
+            m_engine = std::make_unique<cuda::DeviceEngine<FS>>(p, 1, 1);
+        }
+        m_engine->load_slot(0, state.particles, state.rows, m_counters, m_baffle_closed);
+    }
+
+    void store(SimState& state) const override {
+        if (!m_engine) {
+            state = SimState{};
+            return;
+        }
+        m_engine->store_slot(0, state.particles, state.rows);
+    }
+
+    void set_baffle(bool closed) override {
+        m_baffle_closed = closed;
+        if (m_engine) m_engine->set_baffle(0, closed);
+    }
+
+    void advance(int64_t steps, StepCounters& c) override {
+        m_engine->set_counters(0, c);
+        m_engine->advance(steps, false);
+        c = m_counters = m_engine->counters(0);
+    }
+
+    Observation observe() const override { return m_engine->observe(0); }
+
+private:
+    SimParams m_params;
+    std::unique_ptr<cuda::DeviceEngine<FS>> m_engine;
+    StepCounters m_counters;
+    bool m_baffle_closed = true;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_cuda_backend(const Features& features, const SimParams& params) {
+    return dispatch_features(features, [&](auto fs) -> std::unique_ptr<Backend> {
+        return std::make_unique<CudaBackend<decltype(fs)>>(params);
+    });
+}
+
+int cuda_runtime_device_count() {
+    int n = 0;
+    if (cudaGetDeviceCount(&n) != cudaSuccess) {
+        cudaGetLastError();  // clear the sticky "no device" error
+        return 0;
+    }
+    return n;
+}
+
+std::string cuda_runtime_device_name() {
+    if (cuda_runtime_device_count() == 0) return "";
+    int device = 0;
+    HOPPER_CUDA_CHECK(cudaGetDevice(&device));
+    cudaDeviceProp prop{};
+    HOPPER_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
+    return prop.name;
+}
+
+}  // namespace hopper

@@ -1,0 +1,139 @@
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "core/error.hpp"
+#include "cuda/device_engine.hpp"
+#include "sim/backend_factory.hpp"
+#include "sim/pour.hpp"
+#include "sim/replica_run.hpp"
+
+namespace hopper {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The replica pool on one GPU: R device-driven slots of a DeviceEngine. Each slot runs its
+/// replica's pour plan and stage machine on the device; the host reads the slots' status every
+/// few hundred steps, emits the rows of replicas that ended and refills their slots with the
+/// next jobs, so the GPU stays full (continuous batching).
+template <class FS>
+class CudaReplicaPool final : public ReplicaPool {
+public:
+    CudaReplicaPool(const SceneDesc& base, int slots)
+        : m_base(base), m_features(derive_features(base)), m_params(make_sim_params(base)),
+          m_engine(m_params, slots, base.check_every) {}
+
+    std::string name() const override { return "cuda"; }
+    int slots() const override { return m_engine.slots(); }
+
+    void run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result) override {
+        const int R = m_engine.slots();
+        std::vector<int64_t> job_of(R, -1);
+        std::vector<Clock::time_point> started(R);
+        std::size_t next = 0;
+        int busy = 0;
+        auto fill = [&](int s) {
+            if (next >= jobs.size()) return;
+            start(s, jobs[next]);
+            job_of[s] = static_cast<int64_t>(next++);
+            started[s] = Clock::now();
+            ++busy;
+        };
+        for (int s = 0; s < R; ++s) fill(s);
+        // host reads about every 1000 steps, on the check grid
+        const int64_t every = m_base.check_every;
+        const int64_t between_reads = every * std::max<int64_t>(1, (1000 + every - 1) / every);
+        std::vector<cuda::SlotStatus> status;
+        while (busy > 0) {
+            m_engine.advance(between_reads, true);
+            m_engine.read_status(status);
+            for (int s = 0; s < R; ++s) {
+                if (job_of[s] < 0) continue;
+                const ReplicaJob& job = jobs[job_of[s]];
+                watchdog(status[s], job);
+                if (status[s].running) continue;
+                const std::chrono::duration<double> wall = Clock::now() - started[s];
+                const ReplicaResult r = make_result(status[s].stage, job.scene->time_step,
+                                                    job.scene->seed, job.replica,
+                                                    status[s].last.in_funnel, wall.count());
+                job_of[s] = -1;
+                --busy;
+                on_result(job, r);
+                fill(s);
+            }
+        }
+    }
+
+    void load_all(const SimState& state, bool baffle_closed) override {
+        const int R = m_engine.slots();
+        for (int s = 0; s < R; ++s)
+            m_engine.load_slot(s, state.particles, state.rows, StepCounters{}, baffle_closed,
+                               /*rebuild=*/s == R - 1);
+    }
+
+    void advance_all(int64_t steps) override {
+        m_engine.advance(steps, false);
+        m_engine.synchronize();
+    }
+
+private:
+    /// Puts a job into slot s: its funnel and stage rules, then its whole pour plan.
+    void start(int s, const ReplicaJob& job) {
+        const SceneDesc& scene = *job.scene;
+        const SimParams p = make_sim_params(scene);
+        const bool same = derive_features(scene).describe() == m_features.describe() &&
+                          p.dt == m_params.dt && p.capacity == m_params.capacity &&
+                          p.max_radius == m_params.max_radius && p.skin == m_params.skin &&
+                          p.funnel.cylinder_radius <= m_params.funnel.cylinder_radius &&
+                          p.grid_top <= m_params.grid_top && p.grid_bottom >= m_params.grid_bottom &&
+                          std::memcmp(&p.particle_particle, &m_params.particle_particle,
+                                      sizeof(PairMaterial)) == 0 &&
+                          std::memcmp(&p.particle_wall, &m_params.particle_wall,
+                                      sizeof(PairMaterial)) == 0;
+        if (!same)
+            throw RunError(scene.path + ": a GPU replica pool holds scenes that share the base "
+                           "scene's features, time step, particles, materials and funnel size or "
+                           "less (base " + m_base.path + ")");
+        cuda::SlotConfig c;
+        c.funnel = p.funnel;
+        c.exit_z = p.exit_z;
+        c.removal_z = p.removal_z;
+        c.observe_radius = p.observe_radius;
+        c.rules = make_stage_rules(scene, p);
+        m_engine.set_config(s, c);
+        m_engine.start_replica(s, Pourer(scene, job.replica).plan());
+    }
+
+    /// The watchdog of ReplicaRun, on a slot's latest totals.
+    void watchdog(const cuda::SlotStatus& st, const ReplicaJob& job) const {
+        const Observation& o = st.last;
+        if (o.nonfinite == 0 && o.escaped == 0 && o.max_speed <= m_params.speed_limit) return;
+        throw UnstableRun(
+            "replica " + std::to_string(job.replica) + " of " + job.scene->path +
+            " went unstable by step " + std::to_string(st.stage.counters.step) + " (" +
+            stage_name(st.stage.stage) + " stage): " + std::to_string(o.nonfinite) +
+            " particle(s) with NaN or infinite values, " + std::to_string(o.escaped) +
+            " outside the funnel wall, fastest " + std::to_string(o.max_speed) +
+            " m/s against the limit " + std::to_string(m_params.speed_limit) +
+            " m/s; reduce time_step (see hopper info)");
+    }
+
+    const SceneDesc& m_base;
+    Features m_features;
+    SimParams m_params;
+    cuda::DeviceEngine<FS> m_engine;
+};
+
+}  // namespace
+
+std::unique_ptr<ReplicaPool> make_cuda_replica_pool(const SceneDesc& base, int slots) {
+    return dispatch_features(derive_features(base), [&](auto fs) -> std::unique_ptr<ReplicaPool> {
+        return std::make_unique<CudaReplicaPool<decltype(fs)>>(base, slots);
+    });
+}
+
+}  // namespace hopper

@@ -1,0 +1,823 @@
+#include "cuda/device_engine.hpp"
+
+#include <cub/device/device_radix_sort.cuh>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "core/error.hpp"
+#include "model/features.hpp"
+#include "physics/integration.hpp"
+#include "physics/particle_forces.hpp"
+
+namespace hopper::cuda {
+
+namespace {
+constexpr int kBlock = 128;
+constexpr uint32_t kNoCell = 0xffffffffu;
+constexpr int64_t kMaxChunk = 250;  ///< steps captured in one graph at most
+
+int blocks_for(int64_t n) { return static_cast<int>((n + kBlock - 1) / kBlock); }
+}  // namespace
+
+/// Plain pointers and sizes for the kernels (passed by value).
+struct DeviceView {
+    Vec3 *x, *v, *w, *f, *t, *ref, *wall;
+    Real *radius, *mass;
+    uint8_t *state, *exited;
+    int32_t* partner[2];
+    int32_t* count[2];
+    Vec3* history[2];
+    uint32_t *key, *key_sorted;
+    int32_t *idx, *idx_sorted, *cell_start, *cell_end;
+    SlotConfig* config;
+    SlotStatus* status;
+    SlotAccum* accum;
+    Control* control;
+    int64_t* layer_end;
+    int64_t n, total;
+    int slots;
+    CellGridSpec grid;
+    ForceParams fp;
+    Real skin, half_skin2;
+};
+
+namespace kernels {
+
+__device__ inline Real warp_max(Real v) {
+    for (int o = 16; o > 0; o /= 2) v = fmax(v, __shfl_down_sync(0xffffffffu, v, o));
+    return v;
+}
+
+/// First half kick and drift; pending particles whose batch has entered become active; exits
+/// below the orifice are counted per slot; the largest displacement since the last rebuild
+/// is reduced for the rebuild decision.
+template <class FS, class V>
+__global__ void kick_drift(V d) {
+    const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    Real disp2 = 0;
+    if (i < d.total) {
+        const int64_t slot = i / d.n;
+        const SlotStatus& st = d.status[slot];
+        uint8_t s = d.state[i];
+        if (st.running && s == kPending && i - slot * d.n < st.stage.inserted) {
+            s = kActive;
+            d.state[i] = kActive;
+        }
+        if (st.running && s == kActive) {
+            const Real dt = d.fp.dt;
+            const Real m = d.mass[i];
+            Vec3 v = d.v[i];
+            half_kick(v, d.f[i], 1 / m, dt);
+            if constexpr (FS::kFriction) {
+                Vec3 w = d.w[i];
+                half_kick(w, d.t[i], 1 / sphere_inertia(m, d.radius[i]), dt);
+                d.w[i] = w;
+            }
+            Vec3 x = d.x[i];
+            drift(x, v, dt);
+            d.x[i] = x;
+            d.v[i] = v;
+            const SlotConfig& c = d.config[slot];
+            if (!d.exited[i] && x.z < c.exit_z) {
+                d.exited[i] = 1;
+                atomicAdd(&d.accum[slot].exits_step, 1ull);
+            }
+            if (x.z < c.removal_z) d.state[i] = kOut;  // out of the simulation from this step on
+            else disp2 = norm2(x - d.ref[i]);
+        }
+    }
+    disp2 = warp_max(disp2);
+    if ((threadIdx.x & 31) == 0 && disp2 > 0)
+        atomicMax(&d.control->max_disp2_bits, double_bits(disp2));
+}
+
+/// Per-slot step counters and exits; thread 0 decides the rebuild for the whole pool.
+template <class V>
+__global__ void step_end(V d, cudaGraphConditionalHandle handle, int use_handle) {
+    const int s = blockIdx.x * blockDim.x + threadIdx.x;
+    if (s < d.slots) {
+        SlotStatus& st = d.status[s];
+        const unsigned long long e = d.accum[s].exits_step;
+        if (st.running) {
+            StepCounters& c = st.stage.counters;
+            ++c.step;
+            if (e > 0) {
+                c.exits += static_cast<int64_t>(e);
+                c.last_exit_step = c.step;
+            }
+        }
+        d.accum[s].exits_step = 0;
+    }
+    if (s == 0) {
+        Control& k = *d.control;
+        const int rebuild = k.force_rebuild || bits_double(k.max_disp2_bits) > d.half_skin2;
+        k.rebuild = rebuild;
+        k.max_disp2_bits = 0;
+        if (use_handle) cudaGraphSetConditional(handle, rebuild ? 1u : 0u);
+    }
+}
+
+template <class V>
+__global__ void cell_keys(V d) {
+    const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (i >= d.total) return;
+    const int64_t slot = i / d.n;
+    uint32_t key = kNoCell;
+    if (d.state[i] == kActive && d.status[slot].running) {
+        const Vec3 x = d.x[i];
+        key = static_cast<uint32_t>(slot) * d.grid.cells_per_slot +
+              d.grid.cell(d.grid.cx(x.x), d.grid.cy(x.y), d.grid.cz(x.z));
+    }
+    d.key[i] = key;
+    d.idx[i] = static_cast<int32_t>(i);
+}
+
+template <class V>
+__global__ void cell_bounds(V d) {
+    const int64_t k = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (k >= d.total) return;
+    const uint32_t key = d.key_sorted[k];
+    if (key == kNoCell) return;
+    if (k == 0 || d.key_sorted[k - 1] != key) d.cell_start[key] = static_cast<int32_t>(k);
+    if (k == d.total - 1 || d.key_sorted[k + 1] != key) d.cell_end[key] = static_cast<int32_t>(k + 1);
+}
+
+/// New contact rows (partners within r_i + r_j + skin, sorted by partner index = id order in
+/// the slot) written to the other row buffer, each history carried over from the particle's
+/// old row by partner (a merge of two sorted lists, as on the CPU).
+template <class FS, class V>
+__global__ void build_rows(V d) {
+    const int64_t t = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (t >= d.total) return;
+    const int cur = d.control->parity, nxt = 1 - cur;
+    const int64_t i = d.idx_sorted[t];
+    if (d.key_sorted[t] == kNoCell) {
+        d.count[nxt][i] = 0;
+        return;
+    }
+    const int64_t slot = i / d.n;
+    const Vec3 x = d.x[i];
+    const Real ri = d.radius[i];
+    const CellGridSpec& g = d.grid;
+    const int cx = g.cx(x.x), cy = g.cy(x.y), cz = g.cz(x.z);
+    const uint32_t base = static_cast<uint32_t>(slot) * g.cells_per_slot;
+    int32_t cand[kMaxRow];
+    int c = 0;
+    bool overflow = false;
+    for (int z = max(cz - 1, 0); z <= min(cz + 1, g.nz - 1); ++z)
+        for (int y = max(cy - 1, 0); y <= min(cy + 1, g.ny - 1); ++y)
+            for (int xx = max(cx - 1, 0); xx <= min(cx + 1, g.nx - 1); ++xx) {
+                const uint32_t cell = base + g.cell(xx, y, z);
+                const int32_t end = d.cell_end[cell];
+                for (int32_t k = d.cell_start[cell]; k < end; ++k) {
+                    const int32_t j = d.idx_sorted[k];
+                    if (j == i) continue;
+                    const Real cut = ri + d.radius[j] + d.skin;
+                    if (norm2(d.x[j] - x) >= cut * cut) continue;
+                    if (c < kMaxRow) cand[c++] = j;
+                    else overflow = true;
+                }
+            }
+    if (overflow) atomicOr(&d.control->overflow, 1);
+    for (int a = 1; a < c; ++a) {  // insertion sort: rows are short
+        const int32_t v = cand[a];
+        int b = a - 1;
+        while (b >= 0 && cand[b] > v) {
+            cand[b + 1] = cand[b];
+            --b;
+        }
+        cand[b + 1] = v;
+    }
+    const int64_t P = d.total;
+    const int32_t old_count = d.count[cur][i];
+    int32_t a = 0;
+    for (int e = 0; e < c; ++e) {
+        d.partner[nxt][e * P + i] = cand[e];
+        if constexpr (FS::kFriction) {
+            Vec3 h{};
+            while (a < old_count && d.partner[cur][a * P + i] < cand[e]) ++a;
+            if (a < old_count && d.partner[cur][a * P + i] == cand[e]) h = d.history[cur][a * P + i];
+            d.history[nxt][e * P + i] = h;
+        }
+    }
+    d.count[nxt][i] = c;
+    d.ref[i] = x;
+}
+
+template <class V>
+__global__ void finish_rebuild(V d) {
+    Control& k = *d.control;
+    k.parity = 1 - k.parity;
+    k.force_rebuild = 0;
+    ++k.rebuilds;
+}
+
+/// Forces and torques: one thread per particle, taken in cell order for locality, summing
+/// its own row (particle_forces, the same function the CPU loop calls).
+template <class FS, class V>
+__global__ void forces(V d) {
+    const int64_t t = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (t >= d.total || d.key_sorted[t] == kNoCell) return;
+    const int64_t i = d.idx_sorted[t];
+    if (d.state[i] != kActive) return;
+    const int64_t slot = i / d.n;
+    const SlotStatus& st = d.status[slot];
+    if (!st.running) return;
+    const int cur = d.control->parity;
+    const ParticleView p{d.x, d.v, FS::kFriction ? d.w : nullptr, d.radius, d.mass, d.state};
+    const RowView row{d.partner[cur], FS::kFriction ? d.history[cur] : nullptr, i, d.total,
+                      d.count[cur][i]};
+    const WallHistoryView wall{FS::kFriction ? d.wall + i : nullptr, d.total};
+    const ForceTorque ft = particle_forces<FS>(d.fp, d.config[slot].funnel,
+                                               st.stage.baffle_closed, p, i, row, wall);
+    d.f[i] = ft.force;
+    if constexpr (FS::kFriction) d.t[i] = ft.torque;
+}
+
+template <class FS, class V>
+__global__ void kick(V d) {
+    const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (i >= d.total || d.state[i] != kActive || !d.status[i / d.n].running) return;
+    const Real m = d.mass[i];
+    half_kick(d.v[i], d.f[i], 1 / m, d.fp.dt);
+    if constexpr (FS::kFriction) half_kick(d.w[i], d.t[i], 1 / sphere_inertia(m, d.radius[i]), d.fp.dt);
+}
+
+/// Each active particle's part of its slot's Observation (integer sums and maxima: the
+/// result does not depend on the order of the atomics).
+template <class FS, class V>
+__global__ void observe(V d) {
+    const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (i >= d.total || d.state[i] != kActive) return;
+    const int64_t slot = i / d.n;
+    if (!d.status[slot].running) return;
+    const SlotConfig& c = d.config[slot];
+    const Vec3 w = FS::kFriction ? d.w[i] : Vec3{};
+    const ParticleObservation o = observe_particle(c.funnel, d.x[i], d.v[i], w, d.radius[i],
+                                                   d.mass[i], c.rules.energy_unit, c.observe_radius);
+    SlotAccum& a = d.accum[slot];
+    atomicAdd(&a.active, 1ull);
+    if (!d.exited[i]) atomicAdd(&a.in_funnel, 1ull);
+    if (o.nonfinite) {
+        atomicAdd(&a.nonfinite, 1ull);
+        return;
+    }
+    if (o.kinetic_energy) atomicAdd(&a.energy, static_cast<unsigned long long>(o.kinetic_energy));
+    if (o.escaped) atomicAdd(&a.escaped, 1ull);
+    atomicMax(&a.speed_bits, double_bits(o.speed));
+    if (o.speed_near_orifice > 0) atomicMax(&a.near_bits, double_bits(o.speed_near_orifice));
+    atomicMax(&a.height_key, ordered_key(o.height));
+}
+
+/// One check per slot: the totals become the slot's latest Observation; device-driven slots
+/// then take their stage decision (stage_update, the function the CPU stage machine calls),
+/// let the next pour batch in and stop when the replica has ended.
+template <class V>
+__global__ void stage_check(V d) {
+    const int s = blockIdx.x * blockDim.x + threadIdx.x;
+    if (s >= d.slots) return;
+    SlotStatus& st = d.status[s];
+    SlotAccum& a = d.accum[s];
+    const unsigned long long exits_step = a.exits_step;
+    if (st.running) st.last = observation_of(a);
+    a = empty_accum();
+    a.exits_step = exits_step;
+    if (!st.running || !st.device_stages) return;
+    const StageDecision dec =
+        stage_update(d.config[s].rules, st.stage, st.last, st.layers - st.layers_in);
+    if (dec.insert_layer) {
+        st.stage.inserted = d.layer_end[s * d.n + st.layers_in];
+        ++st.layers_in;
+        d.control->force_rebuild = 1;
+    }
+    if (st.stage.stage == Stage::Done) st.running = 0;
+}
+
+}  // namespace kernels
+
+// ---------------------------------------------------------------------------------------------
+
+template <class FS>
+DeviceEngine<FS>::DeviceEngine(const SimParams& shared, int slots, int64_t check_every)
+    : m_shared(shared), m_slots(slots), m_n(shared.capacity), m_total(slots * shared.capacity),
+      m_check_every(check_every) {
+    if (slots < 1 || m_n < 1) throw RunError("the CUDA backend needs at least one slot and particle");
+    if (m_total >= (int64_t(1) << 31))
+        throw RunError("the replica pool holds more than 2^31 particles; use fewer slots");
+    const char* graphs = std::getenv("HOPPER_CUDA_GRAPHS");
+    m_use_graphs = !(graphs && std::string(graphs) == "0");
+    HOPPER_CUDA_CHECK(cudaStreamCreateWithFlags(&m_stream, cudaStreamNonBlocking));
+
+    // one cell grid per slot over the funnel; cells no smaller than the neighbour cutoff
+    const Real cell = 2 * shared.max_radius + shared.skin;
+    const Real half = shared.funnel.cylinder_radius + cell;
+    m_grid.origin = {-half, -half, shared.grid_bottom};
+    m_grid.inv_cell = 1 / cell;
+    m_grid.nx = m_grid.ny = static_cast<int>(std::ceil(2 * half / cell)) + 1;
+    m_grid.nz = static_cast<int>(std::ceil((shared.grid_top - shared.grid_bottom) / cell)) + 1;
+    const uint64_t cells = uint64_t(m_grid.nx) * m_grid.ny * m_grid.nz;
+    const uint64_t keys = cells * uint64_t(slots);
+    if (keys >= kNoCell) throw RunError("the replica pool's cell grid needs more than 2^32 cells");
+    m_grid.cells_per_slot = static_cast<uint32_t>(cells);
+    m_key_bits = 1;
+    while ((uint64_t(1) << m_key_bits) - 1 <= keys) ++m_key_bits;  // kNoCell's low bits sort last
+
+    const std::size_t P = static_cast<std::size_t>(m_total);
+    m_x.resize(P);
+    m_v.resize(P);
+    m_f.resize(P);
+    m_ref.resize(P);
+    m_radius.resize(P);
+    m_mass.resize(P);
+    m_state.resize(P);
+    m_exited.resize(P);
+    m_state.fill_zero(P, 0, m_stream);
+    if constexpr (FS::kFriction) {
+        m_w.resize(P);
+        m_t.resize(P);
+        m_wall.resize(P * kWallSlots);
+    }
+    for (int b = 0; b < 2; ++b) {
+        m_partner[b].resize(P * kMaxRow);
+        m_count[b].resize(P);
+        m_count[b].fill_zero(P, 0, m_stream);
+        if constexpr (FS::kFriction) m_history[b].resize(P * kMaxRow);
+    }
+    m_key.resize(P);
+    m_key_sorted.resize(P);
+    m_idx.resize(P);
+    m_idx_sorted.resize(P);
+    m_cell_start.resize(keys);
+    m_cell_end.resize(keys);
+    HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
+        nullptr, m_sort_temp_bytes, m_key.data(), m_key_sorted.data(), m_idx.data(),
+        m_idx_sorted.data(), static_cast<int>(P), 0, m_key_bits, m_stream));
+    m_sort_temp.resize(std::max<std::size_t>(m_sort_temp_bytes, 1));
+    m_config.resize(slots);
+    m_status.resize(slots);
+    m_accum.resize(slots);
+    m_control.resize(1);
+    m_layer_end.resize(P);
+    std::vector<SlotStatus> idle(slots);
+    m_status.upload(idle.data(), idle.size(), 0, m_stream);
+    std::vector<SlotAccum> empty(slots, empty_accum());
+    m_accum.upload(empty.data(), empty.size(), 0, m_stream);
+    m_control.fill_zero(1, 0, m_stream);
+    SlotConfig base;
+    base.funnel = shared.funnel;
+    base.exit_z = shared.exit_z;
+    base.removal_z = shared.removal_z;
+    base.observe_radius = shared.observe_radius;
+    base.rules.energy_unit = shared.energy_unit;
+    for (int s = 0; s < slots; ++s) set_config(s, base);
+    // the kernels only ever read sorted lists that a rebuild wrote: start from an empty one
+    rebuild_now();
+    synchronize();
+}
+
+template <class FS>
+DeviceEngine<FS>::~DeviceEngine() {
+    for (auto& [key, exec] : m_chunks) cudaGraphExecDestroy(exec);
+    if (m_rebuild_exec) cudaGraphExecDestroy(m_rebuild_exec);
+    if (m_rebuild_graph) cudaGraphDestroy(m_rebuild_graph);
+    if (m_stream) cudaStreamDestroy(m_stream);
+}
+
+template <class FS>
+DeviceView DeviceEngine<FS>::view() {
+    DeviceView d{};
+    d.x = m_x.data();
+    d.v = m_v.data();
+    d.w = m_w.data();
+    d.f = m_f.data();
+    d.t = m_t.data();
+    d.ref = m_ref.data();
+    d.wall = m_wall.data();
+    d.radius = m_radius.data();
+    d.mass = m_mass.data();
+    d.state = m_state.data();
+    d.exited = m_exited.data();
+    for (int b = 0; b < 2; ++b) {
+        d.partner[b] = m_partner[b].data();
+        d.count[b] = m_count[b].data();
+        d.history[b] = m_history[b].data();
+    }
+    d.key = m_key.data();
+    d.key_sorted = m_key_sorted.data();
+    d.idx = m_idx.data();
+    d.idx_sorted = m_idx_sorted.data();
+    d.cell_start = m_cell_start.data();
+    d.cell_end = m_cell_end.data();
+    d.config = m_config.data();
+    d.status = m_status.data();
+    d.accum = m_accum.data();
+    d.control = m_control.data();
+    d.layer_end = m_layer_end.data();
+    d.n = m_n;
+    d.total = m_total;
+    d.slots = m_slots;
+    d.grid = m_grid;
+    d.fp = force_params(m_shared);
+    d.skin = m_shared.skin;
+    const Real half_skin = m_shared.skin / 2;
+    d.half_skin2 = half_skin * half_skin;
+    return d;
+}
+
+template <class FS>
+void DeviceEngine<FS>::set_config(int slot, const SlotConfig& config) {
+    m_config.upload(&config, 1, slot, m_stream);
+}
+
+template <class FS>
+template <class T>
+void DeviceEngine<FS>::patch_status(int slot, std::size_t offset, const T& value) {
+    auto* base = reinterpret_cast<unsigned char*>(m_status.data() + slot) + offset;
+    HOPPER_CUDA_CHECK(cudaMemcpyAsync(base, &value, sizeof(T), cudaMemcpyHostToDevice, m_stream));
+    synchronize();  // `value` lives on the caller's stack
+}
+
+// ---- the rebuild, captured once --------------------------------------------------------------
+
+template <class FS>
+void DeviceEngine<FS>::capture_rebuild() {
+    const DeviceView d = view();
+    const int g = blocks_for(m_total);
+    HOPPER_CUDA_CHECK(cudaStreamBeginCapture(m_stream, cudaStreamCaptureModeThreadLocal));
+    kernels::cell_keys<<<g, kBlock, 0, m_stream>>>(d);
+    HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
+        m_sort_temp.data(), m_sort_temp_bytes, m_key.data(), m_key_sorted.data(), m_idx.data(),
+        m_idx_sorted.data(), static_cast<int>(m_total), 0, m_key_bits, m_stream));
+    m_cell_start.fill_zero(m_cell_start.size(), 0, m_stream);
+    m_cell_end.fill_zero(m_cell_end.size(), 0, m_stream);
+    kernels::cell_bounds<<<g, kBlock, 0, m_stream>>>(d);
+    kernels::build_rows<FS><<<g, kBlock, 0, m_stream>>>(d);
+    kernels::finish_rebuild<<<1, 1, 0, m_stream>>>(d);
+    HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &m_rebuild_graph));
+    HOPPER_CUDA_CHECK(cudaGraphInstantiate(&m_rebuild_exec, m_rebuild_graph, 0));
+}
+
+template <class FS>
+void DeviceEngine<FS>::rebuild_now() {
+    if (!m_rebuild_graph) capture_rebuild();
+    HOPPER_CUDA_CHECK(cudaGraphLaunch(m_rebuild_exec, m_stream));
+}
+
+// ---- stepping --------------------------------------------------------------------------------
+
+template <class FS>
+void DeviceEngine<FS>::launch_check_kernels() {
+    const DeviceView d = view();
+    kernels::observe<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d);
+    kernels::stage_check<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d);
+}
+
+/// One graph: `steps` steps, each with its rebuild as a conditional node, then (with
+/// `checks`) the check kernels. Cached by length.
+template <class FS>
+cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
+    const auto key = std::make_pair(steps, checks);
+    if (auto it = m_chunks.find(key); it != m_chunks.end()) return it->second;
+    if (!m_rebuild_graph) capture_rebuild();
+    const DeviceView d = view();
+    const int g = blocks_for(m_total);
+    cudaGraph_t graph;
+    HOPPER_CUDA_CHECK(cudaGraphCreate(&graph, 0));
+    HOPPER_CUDA_CHECK(cudaStreamBeginCaptureToGraph(m_stream, graph, nullptr, nullptr, 0,
+                                                    cudaStreamCaptureModeThreadLocal));
+    for (int64_t s = 0; s < steps; ++s) {
+        kernels::kick_drift<FS><<<g, kBlock, 0, m_stream>>>(d);
+        cudaGraphConditionalHandle handle;
+        HOPPER_CUDA_CHECK(cudaGraphConditionalHandleCreate(&handle, graph, 0, cudaGraphCondAssignDefault));
+        kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, handle, 1);
+        // the rebuild, run only when step_end set the condition
+        cudaStreamCaptureStatus status;
+        const cudaGraphNode_t* deps = nullptr;
+        std::size_t ndeps = 0;
+        HOPPER_CUDA_CHECK(cudaStreamGetCaptureInfo(m_stream, &status, nullptr, nullptr, &deps,
+                                                   nullptr, &ndeps));
+        cudaGraphNodeParams params{};
+        params.type = cudaGraphNodeTypeConditional;
+        params.conditional.handle = handle;
+        params.conditional.type = cudaGraphCondTypeIf;
+        params.conditional.size = 1;
+        cudaGraphNode_t cond;
+        HOPPER_CUDA_CHECK(cudaGraphAddNode(&cond, graph, deps, nullptr, ndeps, &params));
+        cudaGraphNode_t body;
+        HOPPER_CUDA_CHECK(cudaGraphAddChildGraphNode(&body, params.conditional.phGraph_out[0],
+                                                     nullptr, 0, m_rebuild_graph));
+        HOPPER_CUDA_CHECK(cudaStreamUpdateCaptureDependencies(m_stream, &cond, nullptr, 1,
+                                                              cudaStreamSetCaptureDependencies));
+        kernels::forces<FS><<<g, kBlock, 0, m_stream>>>(d);
+        kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
+    }
+    if (checks) launch_check_kernels();
+    HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &graph));
+    HOPPER_CUDA_LAUNCHED();
+    cudaGraphExec_t exec;
+    HOPPER_CUDA_CHECK(cudaGraphInstantiate(&exec, graph, 0));
+    HOPPER_CUDA_CHECK(cudaGraphDestroy(graph));
+    m_chunks[key] = exec;
+    return exec;
+}
+
+/// Without graphs (HOPPER_CUDA_GRAPHS=0, for debugging tools): the same kernels, the rebuild
+/// decision read back every step.
+template <class FS>
+void DeviceEngine<FS>::run_direct(int64_t steps, bool checks) {
+    if (!m_rebuild_graph) capture_rebuild();
+    const DeviceView d = view();
+    const int g = blocks_for(m_total);
+    for (int64_t s = 0; s < steps; ++s) {
+        kernels::kick_drift<FS><<<g, kBlock, 0, m_stream>>>(d);
+        HOPPER_CUDA_LAUNCHED();
+        kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
+        HOPPER_CUDA_LAUNCHED();
+        Control k;
+        m_control.download(&k, 1, 0, m_stream);
+        synchronize();
+        if (k.rebuild) rebuild_now();
+        kernels::forces<FS><<<g, kBlock, 0, m_stream>>>(d);
+        HOPPER_CUDA_LAUNCHED();
+        kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
+        HOPPER_CUDA_LAUNCHED();
+    }
+    if (checks) {
+        launch_check_kernels();
+        HOPPER_CUDA_LAUNCHED();
+    }
+}
+
+template <class FS>
+void DeviceEngine<FS>::advance(int64_t steps, bool device_checks) {
+    if (device_checks && steps % m_check_every != 0)
+        throw RunError("device-driven slots advance by whole check intervals");
+    while (steps > 0) {
+        const int64_t chunk = device_checks ? m_check_every : std::min(steps, kMaxChunk);
+        if (m_use_graphs) HOPPER_CUDA_CHECK(cudaGraphLaunch(chunk_graph(chunk, device_checks), m_stream));
+        else run_direct(chunk, device_checks);
+        steps -= chunk;
+    }
+}
+
+template <class FS>
+void DeviceEngine<FS>::synchronize() {
+    HOPPER_CUDA_CHECK(cudaStreamSynchronize(m_stream));
+}
+
+template <class FS>
+void DeviceEngine<FS>::check_flags() {
+    Control k;
+    m_control.download(&k, 1, 0, m_stream);
+    synchronize();
+    if (k.overflow)
+        throw RunError("a particle has more than " + std::to_string(kMaxRow) +
+                       " neighbours within r_i + r_j + neighbor_skin on the GPU; reduce the "
+                       "scene's neighbor_skin");
+}
+
+template <class FS>
+std::size_t DeviceEngine<FS>::device_bytes() const {
+    std::size_t b = m_x.bytes() + m_v.bytes() + m_w.bytes() + m_f.bytes() + m_t.bytes() +
+                    m_ref.bytes() + m_wall.bytes() + m_radius.bytes() + m_mass.bytes() +
+                    m_state.bytes() + m_exited.bytes() + m_key.bytes() + m_key_sorted.bytes() +
+                    m_idx.bytes() + m_idx_sorted.bytes() + m_cell_start.bytes() +
+                    m_cell_end.bytes() + m_sort_temp.bytes() + m_layer_end.bytes();
+    for (int k = 0; k < 2; ++k) b += m_partner[k].bytes() + m_count[k].bytes() + m_history[k].bytes();
+    return b;
+}
+
+// ---- host-driven slots -------------------------------------------------------------------------
+
+template <class FS>
+void DeviceEngine<FS>::load_slot(int slot, const ParticleStore& p, const ContactRows& rows,
+                                 const StepCounters& counters, bool baffle_closed, bool rebuild) {
+    const int64_t n = m_n, base = slot * n, P = m_total;
+    std::vector<Vec3> x(n), v(n), f(n), w(n), t(n), wall(n * kWallSlots);
+    std::vector<Real> radius(n, 1), mass(n, 1);
+    std::vector<uint8_t> state(n, kOut), exited(n, 1);
+    std::vector<int32_t> count(n, 0), partner(n * kMaxRow, 0);
+    std::vector<Vec3> history(FS::kFriction ? n * kMaxRow : 0);
+    for (std::size_t a = 0; a < p.size(); ++a) {
+        const int64_t id = p.id[a];
+        if (id < 0 || id >= n)
+            throw RunError("particle id " + std::to_string(id) +
+                           " is outside the GPU slot's capacity " + std::to_string(n));
+        x[id] = p.position[a];
+        v[id] = p.velocity[a];
+        f[id] = p.force[a];
+        radius[id] = p.radius[a];
+        mass[id] = p.mass[a];
+        state[id] = p.active[a] ? kActive : kOut;
+        exited[id] = p.exited[a];
+        if constexpr (FS::kFriction) {
+            w[id] = p.omega[a];
+            t[id] = p.torque[a];
+            for (int s = 0; s < kWallSlots; ++s) wall[s * n + id] = p.wall_history[a * kWallSlots + s];
+        }
+        const int64_t len = rows.rows() > a ? rows.row_start[a + 1] - rows.row_start[a] : 0;
+        if (len > kMaxRow)
+            throw RunError("particle " + std::to_string(id) + " has " + std::to_string(len) +
+                           " listed neighbours, more than the GPU row capacity " +
+                           std::to_string(kMaxRow) + "; reduce neighbor_skin");
+        count[id] = static_cast<int32_t>(len);
+        for (int64_t e = 0; e < len; ++e) {
+            const int64_t k = rows.row_start[a] + e;
+            partner[e * n + id] = static_cast<int32_t>(base + rows.partner_id[k]);
+            if constexpr (FS::kFriction)
+                if (!rows.history.empty()) history[e * n + id] = rows.history[k];
+        }
+    }
+    Control k;
+    m_control.download(&k, 1, 0, m_stream);
+    synchronize();
+    const int cur = k.parity;
+    m_x.upload(x.data(), n, base, m_stream);
+    m_v.upload(v.data(), n, base, m_stream);
+    m_f.upload(f.data(), n, base, m_stream);
+    m_ref.upload(x.data(), n, base, m_stream);
+    m_radius.upload(radius.data(), n, base, m_stream);
+    m_mass.upload(mass.data(), n, base, m_stream);
+    m_state.upload(state.data(), n, base, m_stream);
+    m_exited.upload(exited.data(), n, base, m_stream);
+    if constexpr (FS::kFriction) {
+        m_w.upload(w.data(), n, base, m_stream);
+        m_t.upload(t.data(), n, base, m_stream);
+        for (int s = 0; s < kWallSlots; ++s) m_wall.upload(&wall[s * n], n, s * P + base, m_stream);
+    }
+    m_count[cur].upload(count.data(), n, base, m_stream);
+    m_count[1 - cur].fill_zero(n, base, m_stream);
+    for (int e = 0; e < kMaxRow; ++e) {
+        m_partner[cur].upload(&partner[e * n], n, e * P + base, m_stream);
+        if constexpr (FS::kFriction) m_history[cur].upload(&history[e * n], n, e * P + base, m_stream);
+    }
+    SlotStatus st;
+    st.stage.counters = counters;
+    st.stage.baffle_closed = baffle_closed;
+    st.stage.inserted = n;
+    st.running = 1;
+    st.device_stages = 0;
+    m_status.upload(&st, 1, slot, m_stream);
+    const SlotAccum empty = empty_accum();
+    m_accum.upload(&empty, 1, slot, m_stream);
+    if (rebuild) rebuild_now();
+    synchronize();  // the host vectors above go out of scope
+    check_flags();
+}
+
+template <class FS>
+void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows) {
+    const int64_t n = m_n, base = slot * n, P = m_total;
+    std::vector<Vec3> x(n), v(n), f(n), w(n), t(n), wall(n * kWallSlots);
+    std::vector<Real> radius(n), mass(n);
+    std::vector<uint8_t> state(n), exited(n);
+    std::vector<int32_t> count(n), partner(n * kMaxRow);
+    std::vector<Vec3> history(FS::kFriction ? n * kMaxRow : 0);
+    Control k;
+    m_control.download(&k, 1, 0, m_stream);
+    synchronize();
+    const int cur = k.parity;
+    m_x.download(x.data(), n, base, m_stream);
+    m_v.download(v.data(), n, base, m_stream);
+    m_f.download(f.data(), n, base, m_stream);
+    m_radius.download(radius.data(), n, base, m_stream);
+    m_mass.download(mass.data(), n, base, m_stream);
+    m_state.download(state.data(), n, base, m_stream);
+    m_exited.download(exited.data(), n, base, m_stream);
+    if constexpr (FS::kFriction) {
+        m_w.download(w.data(), n, base, m_stream);
+        m_t.download(t.data(), n, base, m_stream);
+        for (int s = 0; s < kWallSlots; ++s) m_wall.download(&wall[s * n], n, s * P + base, m_stream);
+    }
+    m_count[cur].download(count.data(), n, base, m_stream);
+    for (int e = 0; e < kMaxRow; ++e) {
+        m_partner[cur].download(&partner[e * n], n, e * P + base, m_stream);
+        if constexpr (FS::kFriction) m_history[cur].download(&history[e * n], n, e * P + base, m_stream);
+    }
+    synchronize();
+
+    const bool rotation = FS::kFriction;
+    p = ParticleStore{};
+    p.rotation = rotation;
+    rows.clear();
+    std::vector<int32_t> index_of(n, -1);
+    for (int64_t id = 0; id < n; ++id) {
+        if (state[id] != kActive) continue;
+        index_of[id] = static_cast<int32_t>(p.size());
+        p.append(id, x[id], v[id], w[id], radius[id], mass[id], Vec3{});
+        p.force.back() = f[id];
+        p.exited.back() = exited[id];
+        if constexpr (FS::kFriction) {
+            p.torque.back() = t[id];
+            for (int s = 0; s < kWallSlots; ++s)
+                p.wall_history[(p.size() - 1) * kWallSlots + s] = wall[s * n + id];
+        }
+    }
+    for (int64_t id = 0; id < n; ++id) {
+        if (state[id] != kActive) continue;
+        for (int e = 0; e < count[id]; ++e) {
+            const int64_t pid = partner[e * n + id] - base;
+            if (index_of[pid] < 0) continue;  // partner gone: its history was zero anyway
+            rows.partner.push_back(index_of[pid]);
+            rows.partner_id.push_back(pid);
+            if constexpr (FS::kFriction) rows.history.push_back(history[e * n + id]);
+        }
+        rows.row_start.push_back(static_cast<int64_t>(rows.partner.size()));
+    }
+}
+
+template <class FS>
+void DeviceEngine<FS>::set_baffle(int slot, bool closed) {
+    patch_status(slot, offsetof(SlotStatus, stage) + offsetof(StageState, baffle_closed), closed);
+    if (!closed && FS::kFriction) {
+        m_wall.fill_zero(m_n, kWallBaffle * m_total + slot * m_n, m_stream);
+        synchronize();
+    }
+}
+
+template <class FS>
+StepCounters DeviceEngine<FS>::counters(int slot) {
+    SlotStatus st;
+    m_status.download(&st, 1, slot, m_stream);
+    synchronize();
+    check_flags();
+    return st.stage.counters;
+}
+
+template <class FS>
+void DeviceEngine<FS>::set_counters(int slot, const StepCounters& counters) {
+    patch_status(slot, offsetof(SlotStatus, stage) + offsetof(StageState, counters), counters);
+}
+
+template <class FS>
+Observation DeviceEngine<FS>::observe(int slot) {
+    launch_check_kernels();
+    HOPPER_CUDA_LAUNCHED();
+    SlotStatus st;
+    m_status.download(&st, 1, slot, m_stream);
+    synchronize();
+    return st.last;
+}
+
+// ---- device-driven slots -----------------------------------------------------------------------
+
+template <class FS>
+void DeviceEngine<FS>::start_replica(int slot, const PourPlan& plan) {
+    const ParticleStore& p = plan.particles;
+    const int64_t n = m_n, base = slot * n, P = m_total;
+    if (static_cast<int64_t>(p.size()) != n)
+        throw RunError("a pour plan of " + std::to_string(p.size()) +
+                       " particles does not fit a slot of " + std::to_string(n));
+    std::vector<uint8_t> state(n), exited(n, 0);
+    for (int64_t i = 0; i < n; ++i) state[i] = i < plan.layer_end[0] ? kActive : kPending;
+    std::vector<int64_t> layer_end(n, n);
+    std::copy(plan.layer_end.begin(), plan.layer_end.end(), layer_end.begin());
+    m_x.upload(p.position.data(), n, base, m_stream);
+    m_v.upload(p.velocity.data(), n, base, m_stream);
+    m_f.upload(p.force.data(), n, base, m_stream);
+    m_ref.upload(p.position.data(), n, base, m_stream);
+    m_radius.upload(p.radius.data(), n, base, m_stream);
+    m_mass.upload(p.mass.data(), n, base, m_stream);
+    m_state.upload(state.data(), n, base, m_stream);
+    m_exited.upload(exited.data(), n, base, m_stream);
+    if constexpr (FS::kFriction) {
+        m_w.upload(p.omega.data(), n, base, m_stream);
+        m_t.fill_zero(n, base, m_stream);
+        for (int s = 0; s < kWallSlots; ++s) m_wall.fill_zero(n, s * P + base, m_stream);
+    }
+    for (int b = 0; b < 2; ++b) m_count[b].fill_zero(n, base, m_stream);
+    m_layer_end.upload(layer_end.data(), n, base, m_stream);
+    SlotStatus st;
+    st.stage.inserted = plan.layer_end[0];
+    st.layers = plan.layers();
+    st.layers_in = 1;
+    st.running = 1;
+    st.device_stages = 1;
+    m_status.upload(&st, 1, slot, m_stream);
+    const SlotAccum empty = empty_accum();
+    m_accum.upload(&empty, 1, slot, m_stream);
+    const int one = 1;
+    HOPPER_CUDA_CHECK(cudaMemcpyAsync(&m_control.data()->force_rebuild, &one, sizeof one,
+                                      cudaMemcpyHostToDevice, m_stream));
+    synchronize();  // the host vectors above go out of scope
+}
+
+template <class FS>
+void DeviceEngine<FS>::read_status(std::vector<SlotStatus>& out) {
+    out.resize(m_slots);
+    m_status.download(out.data(), out.size(), 0, m_stream);
+    synchronize();
+    check_flags();
+}
+
+template class DeviceEngine<FeatureSet<true, true>>;
+template class DeviceEngine<FeatureSet<true, false>>;
+template class DeviceEngine<FeatureSet<false, true>>;
+template class DeviceEngine<FeatureSet<false, false>>;
+
+}  // namespace hopper::cuda

@@ -1,0 +1,112 @@
+#pragma once
+#include <cuda_runtime_api.h>
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "cuda/device_buffer.hpp"
+#include "cuda/device_layout.hpp"
+#include "model/sim_params.hpp"
+#include "sim/pour.hpp"
+#include "state/particle_store.hpp"
+
+namespace hopper::cuda {
+
+struct DeviceView;  ///< the kernels' plain-pointer view of an engine (device_engine.cu)
+
+/// Particles of R replica slots on one GPU, advanced together with the shared physics headers
+/// (design.md "Replica pool"). Slot s holds the particles of one replica at indices
+/// [s * capacity, (s + 1) * capacity) in id order; cell keys carry the slot, so neighbour
+/// search never crosses replicas, and each slot has its own funnel, stage rules and stage
+/// state. The steps between host interactions are captured once as a CUDA graph; the
+/// neighbour rebuild sits in it as a conditional node decided on the device (largest
+/// displacement against skin/2), so nothing in the step loop waits for the host.
+///
+/// Two ways to drive it: host-driven slots (load/store/observe, the stage machine on the host:
+/// the Backend interface) and device-driven slots (start_replica: the pour plan, the stage
+/// machine and the clog detection on the device; the host reads a status block now and then).
+template <class FS>
+class DeviceEngine {
+public:
+    /// `shared`: what all slots have in common (time step, materials, particles per replica,
+    /// cell grid extent). `check_every`: steps between device-side stage checks.
+    DeviceEngine(const SimParams& shared, int slots, int64_t check_every);
+    ~DeviceEngine();
+    DeviceEngine(const DeviceEngine&) = delete;
+    DeviceEngine& operator=(const DeviceEngine&) = delete;
+
+    int slots() const { return m_slots; }
+    int64_t capacity() const { return m_n; }
+
+    void set_config(int slot, const SlotConfig& config);
+
+    /// Host-driven slot: replaces its particles and rows (history kept by partner id), with
+    /// forces as stored; `rebuild` = rebuild the rows now (loading many slots: only the last).
+    void load_slot(int slot, const ParticleStore& p, const ContactRows& rows,
+                   const StepCounters& counters, bool baffle_closed, bool rebuild = true);
+    /// The slot's particles still in the simulation, in id order, with their rows.
+    void store_slot(int slot, ParticleStore& p, ContactRows& rows);
+    /// Opening drops the slot's baffle histories.
+    void set_baffle(int slot, bool closed);
+    StepCounters counters(int slot);
+    void set_counters(int slot, const StepCounters& counters);
+    /// Totals over the slot's particles now (also runs the check reduction for every slot).
+    Observation observe(int slot);
+
+    /// Device-driven slot: the replica's whole pour plan enters the slot (the first batch
+    /// active, the others pending) and its stage machine starts.
+    void start_replica(int slot, const PourPlan& plan);
+    /// Copies every slot's status block to `out` (waits for the device).
+    void read_status(std::vector<SlotStatus>& out);
+
+    /// Takes `steps` steps on every running slot. With device-driven slots `steps` is a
+    /// multiple of check_every and every check_every steps the stage kernel runs.
+    void advance(int64_t steps, bool device_checks);
+    void synchronize();
+    /// Bytes of device memory held.
+    std::size_t device_bytes() const;
+
+private:
+    DeviceView view();
+    void capture_rebuild();
+    cudaGraphExec_t chunk_graph(int64_t steps, bool checks);
+    void launch_step_kernels(bool use_graph_condition);
+    void launch_check_kernels();
+    void run_direct(int64_t steps, bool checks);
+    void rebuild_now();
+    void check_flags();
+    template <class T>
+    void patch_status(int slot, std::size_t offset, const T& value);
+
+    SimParams m_shared;
+    int m_slots;
+    int64_t m_n;      ///< particles per slot
+    int64_t m_total;  ///< m_slots * m_n
+    int64_t m_check_every;
+    CellGridSpec m_grid;
+    bool m_use_graphs = true;
+    cudaStream_t m_stream = nullptr;
+
+    DeviceBuffer<Vec3> m_x, m_v, m_w, m_f, m_t, m_ref, m_wall;
+    DeviceBuffer<Real> m_radius, m_mass;
+    DeviceBuffer<uint8_t> m_state, m_exited;
+    DeviceBuffer<int32_t> m_partner[2], m_count[2];
+    DeviceBuffer<Vec3> m_history[2];
+    DeviceBuffer<uint32_t> m_key, m_key_sorted;
+    DeviceBuffer<int32_t> m_idx, m_idx_sorted, m_cell_start, m_cell_end;
+    DeviceBuffer<unsigned char> m_sort_temp;
+    std::size_t m_sort_temp_bytes = 0;
+    int m_key_bits = 32;
+    DeviceBuffer<SlotConfig> m_config;
+    DeviceBuffer<SlotStatus> m_status;
+    DeviceBuffer<SlotAccum> m_accum;
+    DeviceBuffer<Control> m_control;
+    DeviceBuffer<int64_t> m_layer_end;
+
+    cudaGraph_t m_rebuild_graph = nullptr;
+    cudaGraphExec_t m_rebuild_exec = nullptr;
+    std::map<std::pair<int64_t, bool>, cudaGraphExec_t> m_chunks;
+};
+
+}  // namespace hopper::cuda

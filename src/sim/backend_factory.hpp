@@ -1,0 +1,44 @@
+#pragma once
+#include <memory>
+#include <string>
+
+#include "model/features.hpp"
+#include "model/sim_params.hpp"
+#include "scene/scene.hpp"
+#include "sim/backend.hpp"
+#include "sim/replica_pool.hpp"
+
+namespace hopper {
+
+enum class BackendKind { Cpu, Cuda };
+
+/// "cpu" or "cuda"; anything else is a RunError naming the choices.
+BackendKind parse_backend(const std::string& name);
+const char* backend_name(BackendKind kind);
+
+/// Was this build compiled with the CUDA backend?
+bool cuda_compiled();
+/// GPUs the CUDA runtime sees (0 without the CUDA backend or without a device).
+int cuda_device_count();
+/// Name of the GPU the CUDA backend runs on ("" when there is none).
+std::string cuda_device_name();
+
+/// A single-replica backend (the stage machine runs on the host, ReplicaRun).
+std::unique_ptr<Backend> make_backend(BackendKind kind, const Features& features,
+                                      const SimParams& params);
+/// A replica pool of `slots` replicas at a time, for jobs of scenes that share the base
+/// scene's features, time step, materials and particle count.
+std::unique_ptr<ReplicaPool> make_replica_pool(BackendKind kind, const SceneDesc& base, int slots);
+
+/// The CPU pool: each replica through ReplicaRun with the CPU backend, one after another.
+std::unique_ptr<ReplicaPool> make_cpu_replica_pool(const SceneDesc& base, int slots);
+
+#ifdef HOPPER_WITH_CUDA
+// defined in cuda/ (built only with the CUDA backend)
+std::unique_ptr<Backend> make_cuda_backend(const Features& features, const SimParams& params);
+std::unique_ptr<ReplicaPool> make_cuda_replica_pool(const SceneDesc& base, int slots);
+int cuda_runtime_device_count();
+std::string cuda_runtime_device_name();
+#endif
+
+}  // namespace hopper

@@ -1,0 +1,41 @@
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+#include "sim/backend.hpp"
+#include "sim/replica_result.hpp"
+
+namespace hopper {
+
+/// One replica to run: a scene (a configuration of a sweep) and the replica index, which with
+/// the scene's seed keys every random number of the replica.
+struct ReplicaJob {
+    const SceneDesc* scene = nullptr;
+    uint32_t replica = 0;
+};
+
+/// Runs many replicas, each through its own stage machine to its own end (design.md "Replica
+/// pool"). A replica's result depends only on its scene, seed and index, never on which slot
+/// or batch ran it.
+class ReplicaPool {
+public:
+    using ResultFn = std::function<void(const ReplicaJob&, const ReplicaResult&)>;
+
+    virtual ~ReplicaPool() = default;
+    virtual std::string name() const = 0;
+    /// Replicas advanced at the same time.
+    virtual int slots() const = 0;
+    /// Runs every job; `on_result` is called as each one ends (in the order they end).
+    virtual void run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result) = 0;
+
+    /// For benchmarks: every slot gets a copy of `state`, and advance_all steps them all
+    /// (no stage machine) and returns once the steps are done.
+    virtual void load_all(const SimState& state, bool baffle_closed) = 0;
+    virtual void advance_all(int64_t steps) = 0;
+};
+
+}  // namespace hopper

@@ -1,0 +1,183 @@
+// One test body for every backend (design.md "Tests"): each test runs on the CPU backend and,
+// in a CUDA build, on the CUDA backend, and compares with the CPU reference. Without a GPU the
+// CUDA instances fail, unless the build was configured with DEM_SKIP_GPU_TESTS=ON (CI).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+
+#include "sim/backend_factory.hpp"
+#include "sim/replica_run.hpp"
+#include "test_support.hpp"
+
+using namespace hopper;
+
+namespace {
+
+class BackendTest : public ::testing::TestWithParam<BackendKind> {
+protected:
+    void SetUp() override {
+        if (GetParam() != BackendKind::Cuda || cuda_device_count() > 0) return;
+#ifdef HOPPER_SKIP_GPU_TESTS
+        GTEST_SKIP() << "no GPU; skipped because the build has DEM_SKIP_GPU_TESTS=ON";
+#else
+        FAIL() << "this CUDA build finds no GPU; run it on a machine with one, or configure "
+                  "with -DDEM_SKIP_GPU_TESTS=ON to skip these tests";
+#endif
+    }
+    BackendKind kind() const { return GetParam(); }
+};
+
+/// A 250-particle jittered lattice in the tiny funnel: it falls onto the baffle and the walls
+/// and forms a contact network within a few thousand steps.
+SceneDesc lattice_pile() {
+    return test::scene(R"(particles:
+  count: 250
+  diameter: 1.0e-3
+  density: 2500
+  young_modulus: 0.7e9
+  poisson_ratio: 0.25
+  friction: 0.2
+  restitution: 0.8
+funnel:
+  diameter: 8 d
+  orifice_diameter: 2.4 d
+time_step: 2.0e-6
+pour:
+  mode: lattice
+  height: 16 d
+  seed: 5
+)");
+}
+
+/// A small clogging hopper (the e2e tests' tiny scene).
+SceneDesc tiny_hopper() { return load_scene(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml"); }
+
+double max_relative_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    double worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        worst = std::max(worst, norm(a[i] - b[i]) / std::max(norm(b[i]), 1e-300));
+    return worst;
+}
+
+/// Runs `steps` steps, opening the baffle halfway, and returns the state.
+SimState short_run(const SceneDesc& s, BackendKind kind, int64_t steps) {
+    test::Engine e(s, true, kind);
+    e.advance(steps / 2);
+    e.backend->set_baffle(false);
+    e.advance(steps - steps / 2);
+    return e.state();
+}
+
+/// Steps of the short comparison run (HOPPER_TEST_STEPS shortens it under compute-sanitizer).
+int64_t short_steps() {
+    const char* v = std::getenv("HOPPER_TEST_STEPS");
+    return v ? std::atoll(v) : 20000;
+}
+
+TEST_P(BackendTest, ShortRunAgreesWithCpuReference) {
+    const SceneDesc s = lattice_pile();
+    const int64_t steps = short_steps();
+    const SimState ref = short_run(s, BackendKind::Cpu, steps);
+    const SimState got = short_run(s, kind(), steps);
+    ASSERT_EQ(got.particles.size(), ref.particles.size());
+    EXPECT_EQ(got.particles.id, ref.particles.id);
+    // the pile is in contact with walls and neighbours: the test exercises every force path
+    std::size_t touching = 0;
+    for (std::size_t k = 0; k < ref.rows.history.size(); ++k) touching += norm2(ref.rows.history[k]) > 0;
+    EXPECT_GT(touching, ref.particles.size());
+    // both builds round alike (no contraction into FMA on either side): 1e-12 relative
+    const double dx = max_relative_difference(got.particles.position, ref.particles.position);
+    const double dv = max_relative_difference(got.particles.velocity, ref.particles.velocity);
+    EXPECT_LE(dx, 1e-12) << "positions";
+    EXPECT_LE(dv, 1e-9) << "velocities";
+    RecordProperty("max_relative_position_difference", std::to_string(dx));
+    std::printf("%s vs cpu after %lld steps: positions %.3e, velocities %.3e (max relative)\n",
+                backend_name(kind()), static_cast<long long>(steps), dx, dv);
+}
+
+TEST_P(BackendTest, StoredStateContinuesBitForBit) {
+    const SceneDesc s = lattice_pile();
+    test::Engine whole(s, true, kind());
+    whole.advance(8000);
+    test::Engine first(s, true, kind());
+    first.advance(4000);
+    const SimState mid = first.state();
+    auto second = make_backend(kind(), derive_features(s), make_sim_params(s));
+    second->load(mid);
+    StepCounters c = first.counters;
+    second->advance(4000, c);
+    SimState resumed;
+    second->store(resumed);
+    const SimState ref = whole.state();
+    ASSERT_EQ(resumed.particles.size(), ref.particles.size());
+    EXPECT_EQ(0, std::memcmp(resumed.particles.position.data(), ref.particles.position.data(),
+                             ref.particles.position.size() * sizeof(Vec3)));
+    EXPECT_EQ(0, std::memcmp(resumed.particles.velocity.data(), ref.particles.velocity.data(),
+                             ref.particles.velocity.size() * sizeof(Vec3)));
+    EXPECT_EQ(0, std::memcmp(resumed.particles.omega.data(), ref.particles.omega.data(),
+                             ref.particles.omega.size() * sizeof(Vec3)));
+    EXPECT_EQ(c.step, whole.counters.step);
+}
+
+void expect_same_row(const ReplicaResult& a, const ReplicaResult& b) {
+    EXPECT_EQ(a.replica, b.replica);
+    EXPECT_EQ(a.reason, b.reason);
+    EXPECT_EQ(a.avalanche_size, b.avalanche_size);
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.clog_time, b.clog_time);
+    EXPECT_EQ(a.pour_time, b.pour_time);
+    EXPECT_EQ(a.settle_time, b.settle_time);
+    EXPECT_EQ(a.particles_remaining, b.particles_remaining);
+}
+
+ReplicaResult cpu_row(const SceneDesc& s, uint32_t replica) {
+    ReplicaRun run(s, make_cpu_backend(derive_features(s), make_sim_params(s)), replica);
+    return run.run();
+}
+
+TEST_P(BackendTest, HopperReplicaGivesTheCpuRow) {
+    const SceneDesc s = tiny_hopper();
+    ReplicaRun run(s, make_backend(kind(), derive_features(s), make_sim_params(s)));
+    const ReplicaResult r = run.run();
+    EXPECT_EQ(r.reason, EndReason::Clogged);
+    EXPECT_GT(r.avalanche_size, 0);
+    EXPECT_LT(r.avalanche_size, s.count);
+    if (kind() != BackendKind::Cpu) expect_same_row(r, cpu_row(s, 0));
+}
+
+TEST_P(BackendTest, PoolRowsDependOnlyOnTheReplica) {
+    const SceneDesc s = tiny_hopper();
+    std::vector<ReplicaJob> jobs;
+    for (uint32_t r = 0; r < 3; ++r) jobs.push_back({&s, r});
+    std::map<uint32_t, ReplicaResult> rows;
+    auto pool = make_replica_pool(kind(), s, 2);  // three replicas through two slots: a refill
+    pool->run(jobs, [&](const ReplicaJob& j, const ReplicaResult& r) {
+        EXPECT_EQ(r.replica, j.replica);
+        EXPECT_TRUE(rows.emplace(j.replica, r).second) << "replica " << j.replica << " twice";
+    });
+    ASSERT_EQ(rows.size(), jobs.size());
+    for (const auto& [replica, row] : rows) {
+        EXPECT_NE(row.reason, EndReason::None);
+        EXPECT_GE(row.avalanche_size, 0);
+    }
+    // the same seeds in a single slot, and on the CPU one by one, give the same rows
+    if (kind() == BackendKind::Cpu) return;  // the CPU pool is the one-by-one reference
+    auto single = make_replica_pool(kind(), s, 1);
+    single->run({jobs[2]}, [&](const ReplicaJob&, const ReplicaResult& r) { expect_same_row(r, rows[2]); });
+    for (uint32_t r = 0; r < 2; ++r) expect_same_row(rows[r], cpu_row(s, r));
+}
+
+std::vector<BackendKind> backends() {
+    std::vector<BackendKind> b{BackendKind::Cpu};
+    if (cuda_compiled()) b.push_back(BackendKind::Cuda);
+    return b;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, BackendTest, ::testing::ValuesIn(backends()),
+                         [](const auto& info) { return std::string(backend_name(info.param)); });
+
+}  // namespace
