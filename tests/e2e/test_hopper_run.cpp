@@ -183,11 +183,14 @@ TEST(HopperRun, ConicalHopperHoldsItsPileAndDischarges) {
         const Real r = p.radius[i];
         for (const WallContact& c : {cylinder_contact(g, p.position[i], r), cone_contact(g, p.position[i], r),
                                      rim_contact(g, p.position[i], r), baffle_contact(g, p.position[i], r)})
-            if (c.touching) EXPECT_GT(c.distance, 0.99 * r) << "particle " << p.id[i];
+            if (c.touching) {
+                EXPECT_GT(c.distance, 0.99 * r) << "particle " << p.id[i];
+            }
         if (cone_contact(g, p.position[i], r).touching) ++on_cone;
         const Real rho = std::hypot(p.position[i].x, p.position[i].y);
-        if (p.position[i].z < g.cone_top_z)  // inside the cone's radius at that height
+        if (p.position[i].z < g.cone_top_z) {  // inside the cone's radius at that height
             EXPECT_LT(rho, g.orifice_radius + p.position[i].z / std::tan(M_PI / 4) + 1e-9);
+        }
     }
     EXPECT_GT(on_cone, 10);
     const Finished full = run_replica(cone);

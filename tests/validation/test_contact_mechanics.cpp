@@ -156,9 +156,13 @@ TEST(ContactMechanics, SlidingTurnsIntoRollingOnAPlane) {
         const ParticleStore s = eng.state().particles;
         const Real t = k * 100 * dt;
         const Real slip = s.velocity[0].x - kR * s.omega[0].y;
-        if (std::fabs(t - 0.030) < 1e-9) EXPECT_NEAR(s.velocity[0].x, v0 - mu * kG * 0.030, 0.005 * v0);
+        if (std::fabs(t - 0.030) < 1e-9) {
+            EXPECT_NEAR(s.velocity[0].x, v0 - mu * kG * 0.030, 0.005 * v0);
+        }
         if (t_roll < 0 && slip < 1e-3 * v0) t_roll = t;
-        if (t_roll > 0 && t > t_roll + 0.001) EXPECT_LT(std::fabs(slip), 1e-5) << "creep at t = " << t;
+        if (t_roll > 0 && t > t_roll + 0.001) {
+            EXPECT_LT(std::fabs(slip), 1e-5) << "creep at t = " << t;
+        }
     }
     const ParticleStore s = eng.state().particles;
     EXPECT_NEAR(t_roll, 2 * v0 / (7 * mu * kG), 0.01 * 72.81e-3);

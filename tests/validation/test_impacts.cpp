@@ -90,8 +90,12 @@ TEST(Impact, HeadOnElasticReachesHertzOverlapAndContactTime) {
             EXPECT_NEAR(o.max_overlap / dmax, 1, 0.01);
             EXPECT_NEAR(o.contact_time / tc, 1, 0.01);
             // the tabulated values of validation.md V-09
-            if (pair && v == 1.0) EXPECT_NEAR(dmax, 1.016e-6, 0.001e-6);
-            if (!pair && v == 0.1) EXPECT_NEAR(tc, 5.442e-6, 0.002e-6);
+            if (pair && v == 1.0) {
+                EXPECT_NEAR(dmax, 1.016e-6, 0.001e-6);
+            }
+            if (!pair && v == 0.1) {
+                EXPECT_NEAR(tc, 5.442e-6, 0.002e-6);
+            }
             const Real rebound = pair ? o.velocity_after.x : o.velocity_after.z;
             EXPECT_NEAR(rebound / v, 1, 1e-3);  // e = 1 gives back the impact speed
         }
