@@ -55,8 +55,10 @@ __device__ inline Real warp_max(Real v) {
 
 /// First half kick and drift; pending particles whose batch has entered become active; exits
 /// below the orifice are counted per slot; the largest displacement since the last rebuild
-/// is reduced for the rebuild decision.
-template <class FS, class V>
+/// is reduced for the rebuild decision. With kAfterStep the previous step's second half kick
+/// comes first, fused (the same operations in the same order as the kick kernel, so the bits
+/// are those of two launches).
+template <class FS, bool kAfterStep, class V>
 __global__ void kick_drift(V d) {
     const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     Real disp2 = 0;
@@ -64,6 +66,14 @@ __global__ void kick_drift(V d) {
         const int64_t slot = i / d.n;
         const SlotStatus& st = d.status[slot];
         uint8_t s = d.state[i];
+        if constexpr (kAfterStep) {
+            if (st.running && s == kActive) {
+                const Real m = d.mass[i];
+                half_kick(d.v[i], d.f[i], 1 / m, d.fp.dt);
+                if constexpr (FS::kFriction)
+                    half_kick(d.w[i], d.t[i], 1 / sphere_inertia(m, d.radius[i]), d.fp.dt);
+            }
+        }
         if (st.running && s == kPending && i - slot * d.n < st.stage.inserted) {
             s = kActive;
             d.state[i] = kActive;
@@ -491,7 +501,9 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
     HOPPER_CUDA_CHECK(cudaStreamBeginCaptureToGraph(m_stream, graph, nullptr, nullptr, 0,
                                                     cudaStreamCaptureModeThreadLocal));
     for (int64_t s = 0; s < steps; ++s) {
-        kernels::kick_drift<FS><<<g, kBlock, 0, m_stream>>>(d);
+        // the second half kick of step s-1 is fused into the first of step s
+        if (s == 0) kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d);
+        else kernels::kick_drift<FS, true><<<g, kBlock, 0, m_stream>>>(d);
         cudaGraphConditionalHandle handle;
         HOPPER_CUDA_CHECK(cudaGraphConditionalHandleCreate(&handle, graph, 0, cudaGraphCondAssignDefault));
         kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, handle, 1);
@@ -514,8 +526,8 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
         HOPPER_CUDA_CHECK(cudaStreamUpdateCaptureDependencies(m_stream, &cond, nullptr, 1,
                                                               cudaStreamSetCaptureDependencies));
         kernels::forces<FS><<<g, kBlock, 0, m_stream>>>(d);
-        kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
     }
+    kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
     if (checks) launch_check_kernels();
     HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &graph));
     HOPPER_CUDA_LAUNCHED();
@@ -534,7 +546,7 @@ void DeviceEngine<FS>::run_direct(int64_t steps, bool checks) {
     const DeviceView d = view();
     const int g = blocks_for(m_total);
     for (int64_t s = 0; s < steps; ++s) {
-        kernels::kick_drift<FS><<<g, kBlock, 0, m_stream>>>(d);
+        kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d);
         HOPPER_CUDA_LAUNCHED();
         kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
         HOPPER_CUDA_LAUNCHED();

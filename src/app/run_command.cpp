@@ -39,7 +39,10 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
     if (o.checkpoint_every > 0 || !o.restart.empty())
         throw RunError("--checkpoint-every and --restart work with a single replica; drop "
                        "--replicas");
-    const int slots = o.pool_size > 0 ? std::min(o.pool_size, o.replicas) : std::min(o.replicas, 1024);
+    // the CPU pool runs one replica after another (its threads work inside a replica)
+    const int slots = kind == BackendKind::Cpu ? 1
+                      : o.pool_size > 0 ? std::min(o.pool_size, o.replicas)
+                                        : std::min(o.replicas, 1024);
     ResultsFile results(out, scene, features, /*reopen=*/false);
     auto pool = make_replica_pool(kind, scene, slots);
     std::vector<ReplicaJob> jobs;
