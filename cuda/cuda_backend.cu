@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "cuda/device_engine.hpp"
 #include "sim/backend_factory.hpp"
@@ -72,6 +73,30 @@ int cuda_runtime_device_count() {
         return 0;
     }
     return n;
+}
+
+double cuda_runtime_copy_bandwidth() {
+    // a device-to-device copy of 1 GiB, bytes read plus written, median of 9 (METHOD.md)
+    const std::size_t bytes = std::size_t(1) << 30;
+    cuda::DeviceBuffer<unsigned char> a(bytes), b(bytes);
+    HOPPER_CUDA_CHECK(cudaMemset(a.data(), 1, bytes));
+    cudaEvent_t start, stop;
+    HOPPER_CUDA_CHECK(cudaEventCreate(&start));
+    HOPPER_CUDA_CHECK(cudaEventCreate(&stop));
+    std::vector<float> ms;
+    for (int k = 0; k < 10; ++k) {
+        HOPPER_CUDA_CHECK(cudaEventRecord(start));
+        HOPPER_CUDA_CHECK(cudaMemcpy(b.data(), a.data(), bytes, cudaMemcpyDeviceToDevice));
+        HOPPER_CUDA_CHECK(cudaEventRecord(stop));
+        HOPPER_CUDA_CHECK(cudaEventSynchronize(stop));
+        float t = 0;
+        HOPPER_CUDA_CHECK(cudaEventElapsedTime(&t, start, stop));
+        if (k > 0) ms.push_back(t);  // the first is a warm-up
+    }
+    cudaEventDestroy(start);
+    cudaEventDestroy(stop);
+    std::sort(ms.begin(), ms.end());
+    return 2.0 * bytes / (ms[ms.size() / 2] * 1e-3);
 }
 
 std::string cuda_runtime_device_name() {

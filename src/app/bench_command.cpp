@@ -96,7 +96,8 @@ double bytes_per_particle_step(double listed) { return 234 + 293 + 161 + 52 * li
 /// GPU tables: one scene on the Backend interface (settling and discharge), then the replica
 /// pool's throughput for each pool size.
 void bench_cuda(const BenchOptions& o, const SceneDesc& base, const SimState& pile) {
-    fmt::print("# card: {}\n", cuda_device_name());
+    fmt::print("# card: {}; device-to-device copy {:.0f} GB/s (read + write, 1 GiB)\n",
+               cuda_device_name(), cuda_copy_bandwidth() / 1e9);
     fmt::print("\n## one scene ({} particles), CUDA graphs, double\n\n", pile.particles.size());
     fmt::print("| variant | stage | particles | contacts/particle | rebuilds/1000 steps | us/step "
                "| particle-steps/s |\n|---|---|---|---|---|---|---|\n");

@@ -23,6 +23,9 @@ int cuda_device_count();
 /// Name of the GPU the CUDA backend runs on ("" when there is none).
 std::string cuda_device_name();
 
+/// Device-to-device copy bandwidth of that GPU, bytes read plus written per second (0 without).
+double cuda_copy_bandwidth();
+
 /// A single-replica backend (the stage machine runs on the host, ReplicaRun).
 std::unique_ptr<Backend> make_backend(BackendKind kind, const Features& features,
                                       const SimParams& params);
@@ -39,6 +42,7 @@ std::unique_ptr<Backend> make_cuda_backend(const Features& features, const SimPa
 std::unique_ptr<ReplicaPool> make_cuda_replica_pool(const SceneDesc& base, int slots);
 int cuda_runtime_device_count();
 std::string cuda_runtime_device_name();
+double cuda_runtime_copy_bandwidth();
 #endif
 
 }  // namespace hopper
