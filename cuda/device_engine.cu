@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -455,10 +456,9 @@ void DeviceEngine<FS>::patch_status(int slot, std::size_t offset, const T& value
 // ---- the rebuild, captured once --------------------------------------------------------------
 
 template <class FS>
-void DeviceEngine<FS>::capture_rebuild() {
+void DeviceEngine<FS>::launch_rebuild_kernels() {
     const DeviceView d = view();
     const int g = blocks_for(m_total);
-    HOPPER_CUDA_CHECK(cudaStreamBeginCapture(m_stream, cudaStreamCaptureModeThreadLocal));
     kernels::cell_keys<<<g, kBlock, 0, m_stream>>>(d);
     HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
         m_sort_temp.data(), m_sort_temp_bytes, m_key.data(), m_key_sorted.data(), m_idx.data(),
@@ -468,14 +468,40 @@ void DeviceEngine<FS>::capture_rebuild() {
     kernels::cell_bounds<<<g, kBlock, 0, m_stream>>>(d);
     kernels::build_rows<FS><<<g, kBlock, 0, m_stream>>>(d);
     kernels::finish_rebuild<<<1, 1, 0, m_stream>>>(d);
-    HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &m_rebuild_graph));
-    HOPPER_CUDA_CHECK(cudaGraphInstantiate(&m_rebuild_exec, m_rebuild_graph, 0));
+}
+
+/// Ends a failed capture and clears its error, so the engine can go on without graphs.
+template <class FS>
+void DeviceEngine<FS>::abandon_capture(const std::exception& e) {
+    cudaGraph_t partial = nullptr;
+    cudaStreamEndCapture(m_stream, &partial);
+    if (partial) cudaGraphDestroy(partial);
+    cudaGetLastError();
+    std::fprintf(stderr, "warning: CUDA graph capture failed (%s); stepping without graphs\n",
+                 e.what());
+    m_use_graphs = false;
+}
+
+template <class FS>
+void DeviceEngine<FS>::capture_rebuild() {
+    try {
+        HOPPER_CUDA_CHECK(cudaStreamBeginCapture(m_stream, cudaStreamCaptureModeThreadLocal));
+        launch_rebuild_kernels();
+        HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &m_rebuild_graph));
+        HOPPER_CUDA_CHECK(cudaGraphInstantiate(&m_rebuild_exec, m_rebuild_graph, 0));
+    } catch (const RunError& e) {
+        abandon_capture(e);
+        m_rebuild_graph = nullptr;
+        m_rebuild_exec = nullptr;
+    }
 }
 
 template <class FS>
 void DeviceEngine<FS>::rebuild_now() {
-    if (!m_rebuild_graph) capture_rebuild();
-    HOPPER_CUDA_CHECK(cudaGraphLaunch(m_rebuild_exec, m_stream));
+    if (m_use_graphs && !m_rebuild_exec) capture_rebuild();
+    if (m_rebuild_exec) HOPPER_CUDA_CHECK(cudaGraphLaunch(m_rebuild_exec, m_stream));
+    else launch_rebuild_kernels();
+    HOPPER_CUDA_LAUNCHED();
 }
 
 // ---- stepping --------------------------------------------------------------------------------
@@ -494,55 +520,60 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
     const auto key = std::make_pair(steps, checks);
     if (auto it = m_chunks.find(key); it != m_chunks.end()) return it->second;
     if (!m_rebuild_graph) capture_rebuild();
+    if (!m_rebuild_graph) return nullptr;
     const DeviceView d = view();
     const int g = blocks_for(m_total);
     cudaGraph_t graph;
     HOPPER_CUDA_CHECK(cudaGraphCreate(&graph, 0));
-    HOPPER_CUDA_CHECK(cudaStreamBeginCaptureToGraph(m_stream, graph, nullptr, nullptr, 0,
-                                                    cudaStreamCaptureModeThreadLocal));
-    for (int64_t s = 0; s < steps; ++s) {
-        // the second half kick of step s-1 is fused into the first of step s
-        if (s == 0) kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d);
-        else kernels::kick_drift<FS, true><<<g, kBlock, 0, m_stream>>>(d);
-        cudaGraphConditionalHandle handle;
-        HOPPER_CUDA_CHECK(cudaGraphConditionalHandleCreate(&handle, graph, 0, cudaGraphCondAssignDefault));
-        kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, handle, 1);
-        // the rebuild, run only when step_end set the condition
-        cudaStreamCaptureStatus status;
-        const cudaGraphNode_t* deps = nullptr;
-        std::size_t ndeps = 0;
-        HOPPER_CUDA_CHECK(cudaStreamGetCaptureInfo(m_stream, &status, nullptr, nullptr, &deps,
-                                                   nullptr, &ndeps));
-        cudaGraphNodeParams params{};
-        params.type = cudaGraphNodeTypeConditional;
-        params.conditional.handle = handle;
-        params.conditional.type = cudaGraphCondTypeIf;
-        params.conditional.size = 1;
-        cudaGraphNode_t cond;
-        HOPPER_CUDA_CHECK(cudaGraphAddNode(&cond, graph, deps, nullptr, ndeps, &params));
-        cudaGraphNode_t body;
-        HOPPER_CUDA_CHECK(cudaGraphAddChildGraphNode(&body, params.conditional.phGraph_out[0],
-                                                     nullptr, 0, m_rebuild_graph));
-        HOPPER_CUDA_CHECK(cudaStreamUpdateCaptureDependencies(m_stream, &cond, nullptr, 1,
-                                                              cudaStreamSetCaptureDependencies));
-        kernels::forces<FS><<<g, kBlock, 0, m_stream>>>(d);
+    try {
+        HOPPER_CUDA_CHECK(cudaStreamBeginCaptureToGraph(m_stream, graph, nullptr, nullptr, 0,
+                                                        cudaStreamCaptureModeThreadLocal));
+        for (int64_t s = 0; s < steps; ++s) {
+            // the second half kick of step s-1 is fused into the first of step s
+            if (s == 0) kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d);
+            else kernels::kick_drift<FS, true><<<g, kBlock, 0, m_stream>>>(d);
+            cudaGraphConditionalHandle handle;
+            HOPPER_CUDA_CHECK(cudaGraphConditionalHandleCreate(&handle, graph, 0, cudaGraphCondAssignDefault));
+            kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, handle, 1);
+            // the rebuild, run only when step_end set the condition
+            cudaStreamCaptureStatus status;
+            const cudaGraphNode_t* deps = nullptr;
+            std::size_t ndeps = 0;
+            HOPPER_CUDA_CHECK(cudaStreamGetCaptureInfo(m_stream, &status, nullptr, nullptr, &deps,
+                                                       nullptr, &ndeps));
+            cudaGraphNodeParams params{};
+            params.type = cudaGraphNodeTypeConditional;
+            params.conditional.handle = handle;
+            params.conditional.type = cudaGraphCondTypeIf;
+            params.conditional.size = 1;
+            cudaGraphNode_t cond;
+            HOPPER_CUDA_CHECK(cudaGraphAddNode(&cond, graph, deps, nullptr, ndeps, &params));
+            cudaGraphNode_t body;
+            HOPPER_CUDA_CHECK(cudaGraphAddChildGraphNode(&body, params.conditional.phGraph_out[0],
+                                                         nullptr, 0, m_rebuild_graph));
+            HOPPER_CUDA_CHECK(cudaStreamUpdateCaptureDependencies(m_stream, &cond, nullptr, 1,
+                                                                  cudaStreamSetCaptureDependencies));
+            kernels::forces<FS><<<g, kBlock, 0, m_stream>>>(d);
+        }
+        kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
+        if (checks) launch_check_kernels();
+        HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &graph));
+        HOPPER_CUDA_LAUNCHED();
+        cudaGraphExec_t exec;
+        HOPPER_CUDA_CHECK(cudaGraphInstantiate(&exec, graph, 0));
+        HOPPER_CUDA_CHECK(cudaGraphDestroy(graph));
+        m_chunks[key] = exec;
+        return exec;
+    } catch (const RunError& e) {
+        abandon_capture(e);
+        return nullptr;
     }
-    kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
-    if (checks) launch_check_kernels();
-    HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &graph));
-    HOPPER_CUDA_LAUNCHED();
-    cudaGraphExec_t exec;
-    HOPPER_CUDA_CHECK(cudaGraphInstantiate(&exec, graph, 0));
-    HOPPER_CUDA_CHECK(cudaGraphDestroy(graph));
-    m_chunks[key] = exec;
-    return exec;
 }
 
 /// Without graphs (HOPPER_CUDA_GRAPHS=0, for debugging tools): the same kernels, the rebuild
 /// decision read back every step.
 template <class FS>
 void DeviceEngine<FS>::run_direct(int64_t steps, bool checks) {
-    if (!m_rebuild_graph) capture_rebuild();
     const DeviceView d = view();
     const int g = blocks_for(m_total);
     for (int64_t s = 0; s < steps; ++s) {
@@ -571,7 +602,8 @@ void DeviceEngine<FS>::advance(int64_t steps, bool device_checks) {
         throw RunError("device-driven slots advance by whole check intervals");
     while (steps > 0) {
         const int64_t chunk = device_checks ? m_check_every : std::min(steps, kMaxChunk);
-        if (m_use_graphs) HOPPER_CUDA_CHECK(cudaGraphLaunch(chunk_graph(chunk, device_checks), m_stream));
+        const cudaGraphExec_t graph = m_use_graphs ? chunk_graph(chunk, device_checks) : nullptr;
+        if (graph) HOPPER_CUDA_CHECK(cudaGraphLaunch(graph, m_stream));
         else run_direct(chunk, device_checks);
         steps -= chunk;
     }

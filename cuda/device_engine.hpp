@@ -2,6 +2,7 @@
 #include <cuda_runtime_api.h>
 
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <vector>
 
@@ -69,6 +70,8 @@ public:
 
 private:
     DeviceView view();
+    void launch_rebuild_kernels();
+    void abandon_capture(const std::exception& e);
     void capture_rebuild();
     cudaGraphExec_t chunk_graph(int64_t steps, bool checks);
     void launch_step_kernels(bool use_graph_condition);
