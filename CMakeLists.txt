@@ -15,7 +15,7 @@ option(DEM_CUDA_FMAD "Let nvcc contract multiply-adds (off: GPU doubles round as
 option(DEM_SKIP_GPU_TESTS "Skip the CUDA backend tests (CI has no GPU); without it they fail when no GPU is found" OFF)
 option(DEM_ENABLE_MPI "Build the MPI Comm and domain decomposition (mpi/)" OFF)
 option(DEM_ENABLE_HDF5 "HDF5 results, snapshots and checkpoints" ON)
-option(DEM_ENABLE_METIS "METIS graph decomposition (mpi/)" OFF)
+set(DEM_ENABLE_METIS AUTO CACHE STRING "METIS graph decomposition (mpi/): AUTO (when found), ON or OFF")
 option(DEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 # CUDA: AUTO builds it when nvcc is found (also at the toolkit's usual place, /usr/local/cuda)
@@ -46,10 +46,22 @@ if(HOPPER_WITH_CUDA)
   find_package(CUDAToolkit REQUIRED)
 endif()
 message(STATUS "hopper: CUDA backend ${HOPPER_WITH_CUDA}")
-if(DEM_ENABLE_MPI OR DEM_ENABLE_METIS)
-  message(FATAL_ERROR "DEM_ENABLE_MPI/DEM_ENABLE_METIS=ON: the MPI decomposition is not part of "
-                      "this version yet (mpi/README.md); configure with them OFF")
+if(DEM_ENABLE_MPI)
+  message(FATAL_ERROR "DEM_ENABLE_MPI=ON: the MPI Comm is not part of this version yet "
+                      "(mpi/README.md); configure with it OFF")
 endif()
+# METIS (libmetis-dev) for decomposition: graph
+set(HOPPER_WITH_METIS OFF)
+if(NOT DEM_ENABLE_METIS STREQUAL "OFF")
+  find_path(METIS_INCLUDE_DIR metis.h)
+  find_library(METIS_LIBRARY metis)
+  if(METIS_INCLUDE_DIR AND METIS_LIBRARY)
+    set(HOPPER_WITH_METIS ON)
+  elseif(DEM_ENABLE_METIS)
+    message(FATAL_ERROR "DEM_ENABLE_METIS=ON but METIS was not found; install libmetis-dev")
+  endif()
+endif()
+message(STATUS "hopper: METIS ${HOPPER_WITH_METIS}")
 if(NOT DEM_ENABLE_HDF5)
   message(FATAL_ERROR "DEM_ENABLE_HDF5=OFF: results, snapshots and checkpoints are HDF5 files; "
                       "install libhdf5-dev and leave the option ON")
@@ -88,8 +100,14 @@ add_library(hopper_core STATIC
   src/app/run_command.cpp
   src/app/info_command.cpp
   src/app/bench_command.cpp
+  mpi/ownership_map.cpp
 )
-target_include_directories(hopper_core PUBLIC src)
+target_include_directories(hopper_core PUBLIC src ${PROJECT_SOURCE_DIR})
+if(HOPPER_WITH_METIS)
+  target_include_directories(hopper_core SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
+  target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_METIS)
+  target_link_libraries(hopper_core PUBLIC ${METIS_LIBRARY})
+endif()
 target_compile_definitions(hopper_core PUBLIC HOPPER_VERSION="${PROJECT_VERSION}")
 target_include_directories(hopper_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hopper_core PUBLIC OpenMP::OpenMP_CXX yaml-cpp fmt::fmt CLI11::CLI11
