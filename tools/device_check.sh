@@ -25,7 +25,7 @@ step tests 150 bash -c 'OMP_NUM_THREADS=4 build-gpu/tests/backend_tests'
 step ensemble 120 bash -c 'build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda --replicas 200 \
     --out "$OUT/ensemble_cuda.h5" --overwrite --quiet'
 step bench 240 bash -c 'build-gpu/hopper bench --backend cuda --scene input/flat_D3.yaml \
-    --pile /tmp/flat_D3.pile.h5 --replicas 1 8 64 256 1024'
+    --pile /tmp/flat_D3.pile.h5 --replicas 1 8 64 256 1024 --warmup 1000 --steps 2000'
 step sanitizer 150 bash -c 'export HOPPER_TEST_STEPS=2000; for tool in memcheck racecheck; do
     compute-sanitizer --tool $tool --error-exitcode 9 build-gpu/tests/backend_tests \
       --gtest_filter="*ShortRun*/cuda:*Stored*/cuda" | tail -n 4 || exit 1; done'
