@@ -13,7 +13,7 @@ endif()
 set(DEM_ENABLE_CUDA AUTO CACHE STRING "Build the CUDA backend (cuda/): AUTO (when nvcc is found), ON or OFF")
 option(DEM_CUDA_FMAD "Let nvcc contract multiply-adds (off: GPU doubles round as the CPU's, bit for bit)" OFF)
 option(DEM_SKIP_GPU_TESTS "Skip the CUDA backend tests (CI has no GPU); without it they fail when no GPU is found" OFF)
-option(DEM_ENABLE_MPI "Build the MPI Comm and domain decomposition (mpi/)" OFF)
+set(DEM_ENABLE_MPI AUTO CACHE STRING "Build the MPI Comm (mpi/): AUTO (when found), ON or OFF")
 option(DEM_ENABLE_HDF5 "HDF5 results, snapshots and checkpoints" ON)
 set(DEM_ENABLE_METIS AUTO CACHE STRING "METIS graph decomposition (mpi/): AUTO (when found), ON or OFF")
 option(DEM_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -46,10 +46,17 @@ if(HOPPER_WITH_CUDA)
   find_package(CUDAToolkit REQUIRED)
 endif()
 message(STATUS "hopper: CUDA backend ${HOPPER_WITH_CUDA}")
-if(DEM_ENABLE_MPI)
-  message(FATAL_ERROR "DEM_ENABLE_MPI=ON: the MPI Comm is not part of this version yet "
-                      "(mpi/README.md); configure with it OFF")
+# MPI (Open MPI from Debian): ensembles dealt out over ranks
+set(HOPPER_WITH_MPI OFF)
+if(NOT DEM_ENABLE_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(HOPPER_WITH_MPI ON)
+  elseif(DEM_ENABLE_MPI)
+    message(FATAL_ERROR "DEM_ENABLE_MPI=ON but MPI was not found; install libopenmpi-dev")
+  endif()
 endif()
+message(STATUS "hopper: MPI ${HOPPER_WITH_MPI}")
 # METIS (libmetis-dev) for decomposition: graph
 set(HOPPER_WITH_METIS OFF)
 if(NOT DEM_ENABLE_METIS STREQUAL "OFF")
@@ -90,6 +97,7 @@ add_library(hopper_core STATIC
   src/cpu/cpu_backend.cpp
   src/cpu/cpu_replica_pool.cpp
   src/sim/backend_factory.cpp
+  src/sim/comm.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp
   src/sim/progress.cpp
@@ -103,6 +111,11 @@ add_library(hopper_core STATIC
   mpi/ownership_map.cpp
 )
 target_include_directories(hopper_core PUBLIC src ${PROJECT_SOURCE_DIR})
+if(HOPPER_WITH_MPI)
+  target_sources(hopper_core PRIVATE mpi/mpi_comm.cpp)
+  target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_MPI)
+  target_link_libraries(hopper_core PUBLIC MPI::MPI_CXX)
+endif()
 if(HOPPER_WITH_METIS)
   target_include_directories(hopper_core SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
   target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_METIS)

@@ -50,4 +50,13 @@ if(DEBIAN_PYTHON3)
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/xdmf_test
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/xdmf_sidecar.cmake)
   set_tests_properties(xdmf_sidecar_opens PROPERTIES LABELS e2e)
+  # replicas dealt out over 2 MPI ranks (each its own pool) give the 1-rank rows
+  if(HOPPER_WITH_MPI)
+    add_test(NAME mpi_ensemble_over_ranks
+             COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
+                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_ensemble
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/ensemble_over_ranks.cmake)
+    set_tests_properties(mpi_ensemble_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
+  endif()
 endif()

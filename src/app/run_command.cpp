@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 
 #include "app/commands.hpp"
@@ -32,10 +33,12 @@ void print_row(const ReplicaResult& r) {
                    end_reason_name(r.reason), r.avalanche_size, r.censored ? " (censored)" : "");
 }
 
-/// `--replicas R`: replicas 0..R-1 of the scene's seed through a replica pool, each row
-/// written as soon as its replica ends.
+/// `--replicas R`: replicas K..K+R-1 of the scene's seed through a replica pool. Over several
+/// MPI ranks the replicas are dealt out by index (each rank its own pool); rank 0 writes its
+/// rows as they end and the other ranks' rows when all are done, so the file holds the same
+/// rows whatever the rank count.
 int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& features,
-                 BackendKind kind, const std::string& out) {
+                 BackendKind kind, const std::string& out, const Comm& comm) {
     if (o.checkpoint_every > 0 || !o.restart.empty())
         throw RunError("--checkpoint-every and --restart work with a single replica; drop "
                        "--replicas");
@@ -43,26 +46,45 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
     const int slots = kind == BackendKind::Cpu ? 1
                       : o.pool_size > 0 ? std::min(o.pool_size, o.replicas)
                                         : std::min(o.replicas, 1024);
-    ResultsFile results(out, scene, features, /*reopen=*/false);
-    auto pool = make_replica_pool(kind, scene, slots);
+    const bool writer = comm.rank() == 0;
+    std::unique_ptr<ResultsFile> results;
+    if (writer) results = std::make_unique<ResultsFile>(out, scene, features, /*reopen=*/false);
     std::vector<ReplicaJob> jobs;
     for (int r = 0; r < o.replicas; ++r)
-        jobs.push_back({&scene, static_cast<uint32_t>(o.first_replica + r)});
+        if (r % comm.size() == comm.rank())
+            jobs.push_back({&scene, static_cast<uint32_t>(o.first_replica + r)});
+    const std::string who = comm.size() > 1 ? fmt::format("rank {}: ", comm.rank()) : "";
+    auto pool = make_replica_pool(kind, scene, std::max<int>(1, std::min<int>(slots, jobs.size())));
     const auto start = std::chrono::steady_clock::now();
     int done = 0;
+    std::vector<ReplicaResult> kept;  // rows of ranks other than 0, sent at the end
     pool->run(jobs, [&](const ReplicaJob&, const ReplicaResult& r) {
-        results.append(r);
+        if (writer) results->append(r);
+        else kept.push_back(r);
         ++done;
         if (!o.quiet) {
+            fmt::print("{}", who);
             print_row(r);
             const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            fmt::print(stderr, "{} of {} replicas done, {:.0f} replicas/hour ({} backend, {} slots)\n",
-                       done, o.replicas, 3600 * done / std::max(s, 1e-9), pool->name(), slots);
+            fmt::print(stderr, "{}{} of {} replicas done, {:.0f} replicas/hour ({} backend, {} slots)\n",
+                       who, done, jobs.size(), 3600 * done / std::max(s, 1e-9), pool->name(),
+                       pool->slots());
         }
     });
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    fmt::print("{} replicas in {:.1f} s wall on the {} backend ({} at a time); results in {}\n",
-               o.replicas, s, pool->name(), slots, out);
+    // the other ranks' rows, in replica order
+    std::vector<char> bytes(kept.size() * sizeof(ReplicaResult));
+    if (!kept.empty()) std::memcpy(bytes.data(), kept.data(), bytes.size());
+    const std::vector<char> all = comm.gather(bytes);
+    if (writer) {
+        std::vector<ReplicaResult> others(all.size() / sizeof(ReplicaResult));
+        if (!others.empty()) std::memcpy(others.data(), all.data(), all.size());
+        std::sort(others.begin(), others.end(),
+                  [](const ReplicaResult& a, const ReplicaResult& b) { return a.replica < b.replica; });
+        for (const ReplicaResult& r : others) results->append(r);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        fmt::print("{} replicas in {:.1f} s wall on the {} backend, {} rank(s); results in {}\n",
+                   o.replicas, s, pool->name(), comm.size(), out);
+    }
     return kExitOk;
 }
 
@@ -84,7 +106,11 @@ int run_command(const RunOptions& o) {
                                    o.checkpoint_every, scene.check_every));
     const std::string out =
         o.out.empty() ? std::filesystem::path(o.scene).stem().string() + ".h5" : o.out;
-    if (o.restart.empty() && !o.overwrite && std::filesystem::exists(out))
+    const Comm& comm = world_comm();
+    if (comm.size() > 1 && o.replicas == 1)
+        throw RunError("one replica over several ranks needs the domain decomposition, which is "
+                       "not built yet; run it on one rank, or run --replicas over the ranks");
+    if (comm.rank() == 0 && o.restart.empty() && !o.overwrite && std::filesystem::exists(out))
         throw RunError(out + " exists and holds earlier results; choose another --out or pass "
                              "--overwrite to replace it");
     const std::string checkpoint_path = out.substr(0, out.rfind('.')) + ".checkpoint.h5";
@@ -95,7 +121,8 @@ int run_command(const RunOptions& o) {
     if (kind == BackendKind::Cuda && cuda_device_count() == 0)
         throw RunError("--backend cuda: no CUDA device is visible (check nvidia-smi and "
                        "CUDA_VISIBLE_DEVICES)");
-    if (o.replicas > 1 || o.first_replica > 0) return run_replicas(o, scene, features, kind, out);
+    if (o.replicas > 1 || o.first_replica > 0)
+        return run_replicas(o, scene, features, kind, out, comm);
     ReplicaRun replica(scene, make_backend(kind, features, params));
     if (!o.restart.empty()) {
         const Checkpoint ck = read_checkpoint(o.restart, scene);

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <vector>
 
 #include "core/vec3.hpp"
 
@@ -16,6 +17,8 @@ public:
     virtual int64_t sum(int64_t local) const = 0;
     virtual Real max(Real local) const = 0;
     virtual void barrier() const = 0;
+    /// Every rank's bytes, concatenated in rank order, on rank 0 (empty elsewhere).
+    virtual std::vector<char> gather(const std::vector<char>& local) const = 0;
 };
 
 class SerialComm final : public Comm {
@@ -25,6 +28,11 @@ public:
     int64_t sum(int64_t local) const override { return local; }
     Real max(Real local) const override { return local; }
     void barrier() const override {}
+    std::vector<char> gather(const std::vector<char>& local) const override { return local; }
 };
+
+/// The communicator of all ranks this process was started with: MPI_COMM_WORLD in a build
+/// with MPI (MPI is initialised on first use and finalised at exit), SerialComm otherwise.
+const Comm& world_comm();
 
 }  // namespace hopper
