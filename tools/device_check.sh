@@ -20,7 +20,7 @@ step() {  # name, time limit [s], command...
 }
 card=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader); echo "$card"
 step build 300 bash -c 'cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON \
-    -DDEM_SKIP_GPU_TESTS=OFF && cmake --build build-gpu -j 16'
+    -DDEM_SKIP_GPU_TESTS=OFF -DDEM_ENABLE_MPI=OFF && cmake --build build-gpu -j 16'
 step tests 150 bash -c 'OMP_NUM_THREADS=4 build-gpu/tests/backend_tests'
 step ensemble 120 bash -c 'build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda --replicas 200 \
     --out "$OUT/ensemble_cuda.h5" --overwrite --quiet'
