@@ -28,5 +28,5 @@ step bench 240 bash -c 'build-gpu/hopper bench --backend cuda --scene input/flat
     --pile /tmp/flat_D3.pile.h5 --replicas 1 8 64 256 1024 --warmup 1000 --steps 2000'
 step sanitizer 150 bash -c 'export HOPPER_TEST_STEPS=2000; for tool in memcheck racecheck; do
     compute-sanitizer --tool $tool --error-exitcode 9 build-gpu/tests/backend_tests \
-      --gtest_filter="*ShortRun*/cuda:*Stored*/cuda" | tail -n 4 || exit 1; done'
+      --gtest_filter="*ShortRun*/cuda:*Stored*/cuda" | tail -n 12 || exit 1; done'
 { echo "card: $card"; printf "%s\n" "${summary[@]}"; } | tee "$OUT/summary.txt"
