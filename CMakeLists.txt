@@ -109,6 +109,7 @@ add_library(hopper_core STATIC
   src/app/info_command.cpp
   src/app/bench_command.cpp
   mpi/ownership_map.cpp
+  mpi/halo_plan.cpp
 )
 target_include_directories(hopper_core PUBLIC src ${PROJECT_SOURCE_DIR})
 if(HOPPER_WITH_MPI)

@@ -63,6 +63,28 @@ public:
         return all;
     }
 
+    std::vector<std::vector<char>> exchange(const std::vector<std::vector<char>>& send) const override {
+        std::vector<int> send_counts(m_size), recv_counts(m_size), send_at(m_size, 0), recv_at(m_size, 0);
+        for (int r = 0; r < m_size; ++r) send_counts[r] = static_cast<int>(send[r].size());
+        mpi_check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT,
+                               MPI_COMM_WORLD),
+                  "MPI_Alltoall");
+        std::vector<char> out, in;
+        for (int r = 0; r < m_size; ++r) {
+            send_at[r] = static_cast<int>(out.size());
+            out.insert(out.end(), send[r].begin(), send[r].end());
+            recv_at[r] = r == 0 ? 0 : recv_at[r - 1] + recv_counts[r - 1];
+        }
+        in.resize(recv_at[m_size - 1] + recv_counts[m_size - 1]);
+        mpi_check(MPI_Alltoallv(out.data(), send_counts.data(), send_at.data(), MPI_CHAR, in.data(),
+                                recv_counts.data(), recv_at.data(), MPI_CHAR, MPI_COMM_WORLD),
+                  "MPI_Alltoallv");
+        std::vector<std::vector<char>> received(m_size);
+        for (int r = 0; r < m_size; ++r)
+            received[r].assign(in.begin() + recv_at[r], in.begin() + recv_at[r] + recv_counts[r]);
+        return received;
+    }
+
 private:
     int m_rank = 0, m_size = 1;
 };

@@ -78,6 +78,30 @@ double coordination(const SimState& s) {
     return static_cast<double>(touching) / std::max<std::size_t>(p.size(), 1);
 }
 
+/// Settling then discharge timings of one backend on the pile: `warmup` untimed steps, `steps`
+/// timed; the baffle removed, `discharge_lead` untimed steps, `steps` timed.
+struct StageTimings {
+    Timing settle, discharge;
+    double z_settle = 0, z_discharge = 0;  ///< coordination numbers when each was timed
+};
+
+StageTimings time_stages(Backend& backend, const SimState& start, const BenchOptions& o) {
+    StageTimings r;
+    backend.load(start);
+    StepCounters c;
+    backend.advance(o.warmup_steps, c);
+    SimState now;
+    backend.store(now);
+    r.z_settle = coordination(now);
+    r.settle = time_steps(backend, c, o.steps);
+    backend.set_baffle(false);
+    backend.advance(o.discharge_lead_steps, c);
+    backend.store(now);
+    r.z_discharge = coordination(now);
+    r.discharge = time_steps(backend, c, o.steps);
+    return r;
+}
+
 /// Listed partners per particle (rows include non-touching pairs within the skin).
 double listed_per_particle(const SimState& s) {
     return static_cast<double>(s.rows.partner.size()) / std::max<std::size_t>(s.particles.size(), 1);
@@ -106,21 +130,10 @@ void bench_cuda(const BenchOptions& o, const SceneDesc& base, const SimState& pi
         if (!friction) scene.particle.friction = scene.wall.friction = 0;
         const SimState start = friction ? pile : without_friction(pile);
         auto backend = make_backend(BackendKind::Cuda, derive_features(scene), make_sim_params(scene));
-        backend->load(start);
-        StepCounters c;
-        backend->advance(o.warmup_steps, c);
-        SimState now;
-        backend->store(now);
-        const double z_settle = coordination(now);
-        const Timing settle = time_steps(*backend, c, o.steps);
-        backend->set_baffle(false);
-        backend->advance(o.discharge_lead_steps, c);
-        backend->store(now);
-        const double z_discharge = coordination(now);
-        const Timing discharge = time_steps(*backend, c, o.steps);
+        const StageTimings st = time_stages(*backend, start, o);
         const char* name = friction ? "friction" : "frictionless";
-        for (const auto& [stage, t, z] : {std::tuple{"settling", settle, z_settle},
-                                          std::tuple{"discharge", discharge, z_discharge}})
+        for (const auto& [stage, t, z] : {std::tuple{"settling", st.settle, st.z_settle},
+                                          std::tuple{"discharge", st.discharge, st.z_discharge}})
             fmt::print("| {} | {} | {} | {:.2f} | {:.1f} | {:.2f} | {:.3e} |\n", name, stage,
                        t.particles, z, t.rebuilds_per_1000, t.us_per_step, t.particle_steps_per_s);
         std::fflush(stdout);
@@ -176,21 +189,10 @@ int bench_command(const BenchOptions& o) {
         for (const int threads : o.threads) {
             omp_set_num_threads(threads);
             auto backend = make_cpu_backend(f, params);
-            backend->load(start);
-            StepCounters c;
-            backend->advance(o.warmup_steps, c);
-            SimState now;
-            backend->store(now);
-            const double z_settle = coordination(now);
-            const Timing settle = time_steps(*backend, c, o.steps);
-            backend->set_baffle(false);
-            backend->advance(o.discharge_lead_steps, c);
-            backend->store(now);
-            const double z_discharge = coordination(now);
-            const Timing discharge = time_steps(*backend, c, o.steps);
+            const StageTimings st = time_stages(*backend, start, o);
             const char* name = friction ? "friction" : "frictionless";
-            for (const auto& [stage, t, z] : {std::tuple{"settling", settle, z_settle},
-                                              std::tuple{"discharge", discharge, z_discharge}})
+            for (const auto& [stage, t, z] : {std::tuple{"settling", st.settle, st.z_settle},
+                                              std::tuple{"discharge", st.discharge, st.z_discharge}})
                 fmt::print("| {} | {} | {} | {} | {:.2f} | {:.1f} | {:.1f} | {:.3e} |\n", name,
                            threads, stage, t.particles, z, t.rebuilds_per_1000, t.us_per_step,
                            t.particle_steps_per_s);

@@ -19,6 +19,8 @@ public:
     virtual void barrier() const = 0;
     /// Every rank's bytes, concatenated in rank order, on rank 0 (empty elsewhere).
     virtual std::vector<char> gather(const std::vector<char>& local) const = 0;
+    /// send[r] goes to rank r; returns what each rank sent to this one (halo and migration).
+    virtual std::vector<std::vector<char>> exchange(const std::vector<std::vector<char>>& send) const = 0;
 };
 
 class SerialComm final : public Comm {
@@ -29,6 +31,9 @@ public:
     Real max(Real local) const override { return local; }
     void barrier() const override {}
     std::vector<char> gather(const std::vector<char>& local) const override { return local; }
+    std::vector<std::vector<char>> exchange(const std::vector<std::vector<char>>& send) const override {
+        return send;
+    }
 };
 
 /// The communicator of all ranks this process was started with: MPI_COMM_WORLD in a build

@@ -89,7 +89,9 @@ TEST_P(BackendTest, ShortRunAgreesWithCpuReference) {
     // every force path (a shortened run, for compute-sanitizer, stops before that)
     std::size_t touching = 0;
     for (std::size_t k = 0; k < ref.rows.history.size(); ++k) touching += norm2(ref.rows.history[k]) > 0;
-    if (steps >= 20000) EXPECT_GT(touching, ref.particles.size());
+    if (steps >= 20000) {
+        EXPECT_GT(touching, ref.particles.size());
+    }
     // both builds round alike (no contraction into FMA on either side): 1e-12 relative
     const double dx = max_relative_difference(got.particles.position, ref.particles.position);
     const double dv = max_relative_difference(got.particles.velocity, ref.particles.velocity);
