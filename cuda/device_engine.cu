@@ -240,7 +240,8 @@ __global__ void forces(V d) {
     const SlotStatus& st = d.status[slot];
     if (!st.running) return;
     const int cur = d.control->parity;
-    const ParticleView p{d.x, d.v, FS::kFriction ? d.w : nullptr, d.radius, d.mass, d.state};
+    // slot-major id order: comparing indices compares ids
+    const ParticleView p{d.x, d.v, FS::kFriction ? d.w : nullptr, d.radius, d.mass, d.state, nullptr};
     const RowView row{d.partner[cur], FS::kFriction ? d.history[cur] : nullptr, i, d.total,
                       d.count[cur][i]};
     const WallHistoryView wall{FS::kFriction ? d.wall + i : nullptr, d.total};

@@ -13,7 +13,7 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
     const int64_t n = static_cast<int64_t>(p.size());
     const ParticleView view{p.position.data(), p.velocity.data(),
                             FS::kFriction ? p.omega.data() : nullptr, p.radius.data(),
-                            p.mass.data(), p.active.data()};
+                            p.mass.data(), p.active.data(), p.id.data()};
     const ForceParams fp = force_params(prm);
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < n; ++i) {

@@ -8,8 +8,8 @@
 namespace hopper {
 
 /// Read-only particle fields as plain pointers (both backends' stores are SoA). `omega` is null
-/// without friction. Indices follow particle id within a replica, so comparing indices of two
-/// particles of one replica compares their ids.
+/// without friction. `id` may be null where indices follow particle id (then comparing indices
+/// compares ids); a store in another order (ghosts, cell order) passes its ids.
 struct ParticleView {
     const Vec3* x;
     const Vec3* v;
@@ -17,6 +17,10 @@ struct ParticleView {
     const Real* radius;
     const Real* mass;
     const uint8_t* active;
+    const int64_t* id;
+
+    /// Canonical orientation of a pair: the lower id is body a.
+    HOPPER_HD bool first_of_pair(int64_t i, int64_t j) const { return id ? id[i] < id[j] : i < j; }
 };
 
 /// One particle's contact row: entry e is at begin + e * stride (CSR rows on the CPU, column-
@@ -94,7 +98,7 @@ HOPPER_HD inline ForceTorque particle_forces(const ForceParams& prm, const Funne
             if constexpr (kF) *hist = Vec3{};
             continue;
         }
-        const bool i_is_a = i < j;
+        const bool i_is_a = p.first_of_pair(i, j);
         const int64_t a = i_is_a ? i : j, b = i_is_a ? j : i;
         const Vec3 d = x[a] - x[b];
         const Real sum_r = r[a] + r[b];
