@@ -96,6 +96,7 @@ add_library(hopper_core STATIC
   src/cpu/contact_rows_builder.cpp
   src/cpu/cpu_backend.cpp
   src/cpu/cpu_replica_pool.cpp
+  src/cpu/decomposed_cpu_backend.cpp
   src/sim/backend_factory.cpp
   src/sim/comm.cpp
   src/sim/pour.cpp

@@ -52,12 +52,12 @@ if(DEBIAN_PYTHON3)
   set_tests_properties(xdmf_sidecar_opens PROPERTIES LABELS e2e)
   # replicas dealt out over 2 MPI ranks (each its own pool) give the 1-rank rows
   if(HOPPER_WITH_MPI)
-    add_executable(mpi_halo_tests mpi/test_halo_exchange.cpp)
-    target_link_libraries(mpi_halo_tests PRIVATE hopper_test_support)
-    foreach(ranks 2 3)
-      add_test(NAME mpi_halo_exchange_${ranks}_ranks
-               COMMAND ${MPIEXEC_EXECUTABLE} -n ${ranks} --oversubscribe $<TARGET_FILE:mpi_halo_tests>)
-      set_tests_properties(mpi_halo_exchange_${ranks}_ranks PROPERTIES LABELS mpi PROCESSORS 2
+    add_executable(mpi_tests mpi/test_halo_exchange.cpp mpi/test_decomposed_run.cpp)
+    target_link_libraries(mpi_tests PRIVATE hopper_test_support)
+    foreach(ranks 1 2 3)
+      add_test(NAME mpi_decomposition_${ranks}_ranks
+               COMMAND ${MPIEXEC_EXECUTABLE} -n ${ranks} --oversubscribe $<TARGET_FILE:mpi_tests>)
+      set_tests_properties(mpi_decomposition_${ranks}_ranks PROPERTIES LABELS mpi PROCESSORS 2
         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
     endforeach()
     add_test(NAME mpi_ensemble_over_ranks

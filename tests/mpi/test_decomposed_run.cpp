@@ -1,0 +1,120 @@
+// One scene over several ranks (slabs along the funnel axis): the same particles, bit for bit,
+// and the same result row as on one rank. Run under mpiexec with 1, 2 and 3 ranks.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+
+#include "sim/decomposition.hpp"
+#include "sim/replica_run.hpp"
+#include "test_support.hpp"
+
+using namespace hopper;
+
+namespace {
+
+struct Snapshot {
+    int64_t id;
+    Vec3 x, v, w;
+};
+
+/// Every rank's owned particles, on rank 0, by id.
+std::map<int64_t, Snapshot> gather_state(const Comm& comm, const Backend& b) {
+    SimState s;
+    b.store(s);
+    std::vector<Snapshot> mine;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+        mine.push_back({s.particles.id[i], s.particles.position[i], s.particles.velocity[i],
+                        s.particles.rotation ? s.particles.omega[i] : Vec3{}});
+    std::vector<char> bytes(mine.size() * sizeof(Snapshot));
+    if (!bytes.empty()) std::memcpy(bytes.data(), mine.data(), bytes.size());
+    const std::vector<char> all = comm.gather(bytes);
+    std::map<int64_t, Snapshot> out;
+    for (std::size_t k = 0; k + sizeof(Snapshot) <= all.size(); k += sizeof(Snapshot)) {
+        Snapshot r;
+        std::memcpy(&r, all.data() + k, sizeof r);
+        EXPECT_TRUE(out.emplace(r.id, r).second) << "particle " << r.id << " on two ranks";
+    }
+    return out;
+}
+
+SceneDesc lattice_pile() {
+    return test::scene(R"(particles:
+  count: 250
+  diameter: 1.0e-3
+  density: 2500
+  young_modulus: 0.7e9
+  poisson_ratio: 0.25
+  friction: 0.2
+  restitution: 0.8
+funnel:
+  diameter: 8 d
+  orifice_diameter: 2.4 d
+time_step: 2.0e-6
+pour:
+  mode: lattice
+  height: 16 d
+  seed: 5
+)");
+}
+
+TEST(DecomposedRun, ParticlesMatchOneRankBitForBit) {
+    const Comm& comm = world_comm();
+    const SceneDesc s = lattice_pile();
+    const SimParams prm = make_sim_params(s);
+    const Features f = derive_features(s);
+    auto run = [&](std::unique_ptr<Backend> b) {
+        SimState state;
+        state.particles.rotation = f.friction;
+        Pourer(s, 0).insert(state.particles, -1e300);
+        b->load(state);
+        StepCounters c;
+        b->advance(10000, c);  // the pile falls onto the baffle, through the slab boundaries
+        b->set_baffle(false);
+        b->advance(10000, c);  // and out of the orifice
+        return std::make_pair(std::move(b), c);
+    };
+    auto [split, c_split] = run(make_decomposed_cpu_backend(f, prm, comm, default_slab_map(prm, comm.size())));
+    const auto got = gather_state(comm, *split);
+    auto [whole, c_whole] = run(make_cpu_backend(f, prm));
+    EXPECT_EQ(c_split.exits, c_whole.exits);
+    EXPECT_EQ(c_split.last_exit_step, c_whole.last_exit_step);
+    EXPECT_EQ(c_split.rebuilds, c_whole.rebuilds);
+    if (comm.rank() != 0) return;
+    SimState ref;
+    whole->store(ref);
+    std::size_t active = 0;
+    for (std::size_t i = 0; i < ref.particles.size(); ++i) {
+        if (!ref.particles.active[i]) continue;
+        ++active;
+        const auto it = got.find(ref.particles.id[i]);
+        ASSERT_NE(it, got.end()) << "particle " << ref.particles.id[i] << " lost";
+        EXPECT_EQ(0, std::memcmp(&it->second.x, &ref.particles.position[i], sizeof(Vec3)));
+        EXPECT_EQ(0, std::memcmp(&it->second.v, &ref.particles.velocity[i], sizeof(Vec3)));
+        EXPECT_EQ(0, std::memcmp(&it->second.w, &ref.particles.omega[i], sizeof(Vec3)));
+    }
+    EXPECT_EQ(got.size(), active);
+    EXPECT_GT(c_whole.exits, 0);
+    std::printf("%d rank(s): %zu particles identical to one rank after 20000 steps, %lld out\n",
+                comm.size(), active, static_cast<long long>(c_whole.exits));
+}
+
+TEST(DecomposedRun, HopperRowMatchesOneRank) {
+    const Comm& comm = world_comm();
+    const SceneDesc s = load_scene(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml");
+    const SimParams prm = make_sim_params(s);
+    ReplicaRun split(s, make_decomposed_cpu_backend(derive_features(s), prm, comm,
+                                                    default_slab_map(prm, comm.size())),
+                     0, comm);
+    const ReplicaResult a = split.run();
+    ReplicaRun whole(s, make_cpu_backend(derive_features(s), prm));
+    const ReplicaResult b = whole.run();
+    EXPECT_EQ(a.reason, b.reason);
+    EXPECT_EQ(a.avalanche_size, b.avalanche_size);
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.clog_time, b.clog_time);
+    EXPECT_EQ(a.settle_time, b.settle_time);
+    EXPECT_EQ(a.particles_remaining, b.particles_remaining);
+}
+
+}  // namespace
