@@ -13,6 +13,7 @@
 #include "io/snapshot_writer.hpp"
 #include "model/timestep_analysis.hpp"
 #include "sim/backend_factory.hpp"
+#include "sim/decomposition.hpp"
 #include "sim/progress.hpp"
 #include "sim/replica_run.hpp"
 
@@ -88,6 +89,43 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
     return kExitOk;
 }
 
+/// One replica over several MPI ranks: slabs along the funnel axis, the decomposed CPU
+/// backend; rank 0 writes the row and the progress line (from totals over the ranks).
+int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& features,
+                   const SimParams& params, BackendKind kind, const std::string& out,
+                   const Comm& comm) {
+    if (kind == BackendKind::Cuda)
+        throw RunError("one replica over several ranks runs on the CPU backend for now (the GPU "
+                       "path of the decomposition is not built yet); drop --backend cuda");
+    if (o.checkpoint_every > 0 || !o.restart.empty() || scene.snapshot_every > 0)
+        throw RunError("checkpoints, restarts and snapshots of a run over several ranks are not "
+                       "gathered yet; run without them (or on one rank)");
+    const OwnershipMap map = default_slab_map(params, comm.size());
+    ReplicaRun replica(scene, make_decomposed_cpu_backend(features, params, comm, map), 0, comm);
+    const bool writer = comm.rank() == 0;
+    std::unique_ptr<ResultsFile> results;
+    if (writer) results = std::make_unique<ResultsFile>(out, scene, features, /*reopen=*/false);
+    ProgressLine progress(scene, !o.quiet && writer);
+    RunHooks hooks;
+    hooks.on_check = [&](const StageState& s, const Observation& local) {
+        Observation total = local;  // every rank calls this at the same step
+        total.active = comm.sum(local.active);
+        total.in_funnel = comm.sum(local.in_funnel);
+        total.kinetic_energy = comm.sum(local.kinetic_energy);
+        total.max_speed = comm.max(local.max_speed);
+        if (writer) progress.update(s, total);
+    };
+    const ReplicaResult r = replica.run(hooks);
+    progress.finish();
+    if (writer) {
+        results->append(r);
+        print_row(r);
+        fmt::print("{} steps in {:.1f} s wall on {} ranks (slabs along the funnel axis); results "
+                   "in {}\n", r.steps, r.wall_seconds, comm.size(), out);
+    }
+    return kExitOk;
+}
+
 }  // namespace
 
 int run_command(const RunOptions& o) {
@@ -107,9 +145,6 @@ int run_command(const RunOptions& o) {
     const std::string out =
         o.out.empty() ? std::filesystem::path(o.scene).stem().string() + ".h5" : o.out;
     const Comm& comm = world_comm();
-    if (comm.size() > 1 && o.replicas == 1)
-        throw RunError("one replica over several ranks needs the domain decomposition, which is "
-                       "not built yet; run it on one rank, or run --replicas over the ranks");
     if (comm.rank() == 0 && o.restart.empty() && !o.overwrite && std::filesystem::exists(out))
         throw RunError(out + " exists and holds earlier results; choose another --out or pass "
                              "--overwrite to replace it");
@@ -123,6 +158,7 @@ int run_command(const RunOptions& o) {
                        "CUDA_VISIBLE_DEVICES)");
     if (o.replicas > 1 || o.first_replica > 0)
         return run_replicas(o, scene, features, kind, out, comm);
+    if (comm.size() > 1) return run_decomposed(o, scene, features, params, kind, out, comm);
     ReplicaRun replica(scene, make_backend(kind, features, params));
     if (!o.restart.empty()) {
         const Checkpoint ck = read_checkpoint(o.restart, scene);
