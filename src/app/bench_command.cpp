@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 
 #include "app/commands.hpp"
@@ -11,6 +12,7 @@
 #include "model/sim_params.hpp"
 #include "sim/backend.hpp"
 #include "sim/backend_factory.hpp"
+#include "sim/decomposition.hpp"
 #include "sim/replica_run.hpp"
 
 namespace hopper {
@@ -159,9 +161,81 @@ void bench_cuda(const BenchOptions& o, const SceneDesc& base, const SimState& pi
     }
 }
 
+/// One rank's share of a decomposition benchmark.
+struct RankTiming {
+    double us_per_step, halo_fraction, migration_fraction;
+    int64_t owned, ghosts, cost, rebuilds;
+};
+
+/// The scene from a lattice pile, decomposed over the ranks of world_comm() with cost-balanced
+/// slabs and with the METIS map: time per step (slowest rank), the share of halo refreshes
+/// and of rebuilds with migration, the load imbalance (max/mean of particles + contacts) and
+/// the ghosts of each rank. Rank 0 prints the table.
+int bench_decomposition(const BenchOptions& o) {
+    const Comm& comm = world_comm();
+    SceneDesc scene = load_scene(o.scene);
+    scene.pour_mode = PourMode::Lattice;  // a pile in place, no pouring
+    const Features f = derive_features(scene);
+    const SimParams prm = make_sim_params(scene);
+    SimState pile;
+    pile.particles.rotation = f.friction;
+    Pourer(scene, 0).insert(pile.particles, -1e300);
+    const OwnershipMap slabs_even = default_slab_map(prm, comm.size());
+    const std::vector<double> cost =
+        cell_costs(slabs_even.grid, pile.particles.position, std::vector<int64_t>{});
+    std::vector<std::pair<std::string, OwnershipMap>> maps{
+        {"slabs", make_slab_map(slabs_even.grid, cost, comm.size())}};
+#ifdef HOPPER_WITH_METIS
+    maps.push_back({"graph (METIS)", make_graph_map(slabs_even.grid, cost, comm.size())});
+#endif
+    if (comm.rank() == 0) {
+        fmt::print("# decomposition benchmark: {} from a lattice pile ({} particles), {} rank(s), "
+                   "{} untimed + {} timed steps, one thread per rank\n",
+                   o.scene, pile.particles.size(), comm.size(), o.warmup_steps, o.steps);
+        fmt::print("| map | ranks | us/step | halo % | migration % | imbalance | rebuilds | "
+                   "particles per rank | ghosts per rank |\n|---|---|---|---|---|---|---|---|---|\n");
+    }
+    for (const auto& [name, map] : maps) {
+        auto backend = make_decomposed_cpu_backend(f, prm, comm, map);
+        backend->load(pile);
+        StepCounters c;
+        backend->advance(o.warmup_steps, c);
+        const DecompositionStats a = backend->stats();
+        backend->advance(o.steps, c);
+        const DecompositionStats b = backend->stats();
+        const double step = b.step_seconds - a.step_seconds;
+        const RankTiming mine{1e6 * step / o.steps, (b.halo_seconds - a.halo_seconds) / step,
+                              (b.migration_seconds - a.migration_seconds) / step, b.owned,
+                              b.ghosts, b.owned + b.contacts, b.rebuilds - a.rebuilds};
+        std::vector<char> bytes(sizeof mine);
+        std::memcpy(bytes.data(), &mine, sizeof mine);
+        const std::vector<char> all = comm.gather(bytes);
+        if (comm.rank() != 0) continue;
+        std::vector<RankTiming> t(all.size() / sizeof(RankTiming));
+        std::memcpy(t.data(), all.data(), all.size());
+        double slowest = 0, halo = 0, migration = 0, total_cost = 0, max_cost = 0;
+        std::string owned, ghosts;
+        for (const RankTiming& r : t) {
+            slowest = std::max(slowest, r.us_per_step);
+            halo = std::max(halo, r.halo_fraction);
+            migration = std::max(migration, r.migration_fraction);
+            total_cost += r.cost;
+            max_cost = std::max<double>(max_cost, r.cost);
+            owned += (owned.empty() ? "" : " / ") + std::to_string(r.owned);
+            ghosts += (ghosts.empty() ? "" : " / ") + std::to_string(r.ghosts);
+        }
+        fmt::print("| {} | {} | {:.0f} | {:.1f} | {:.1f} | {:.3f} | {} | {} | {} |\n", name,
+                   comm.size(), slowest, 100 * halo, 100 * migration,
+                   max_cost / (total_cost / t.size()), t[0].rebuilds, owned, ghosts);
+        std::fflush(stdout);
+    }
+    return 0;
+}
+
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
+    if (o.decomposition) return bench_decomposition(o);
     const SceneDesc base = load_scene(o.scene);
     const BackendKind kind = parse_backend(o.backend);
     const std::string pile_path = o.pile.empty()

@@ -30,6 +30,7 @@ struct BenchOptions {
     std::string pile;  ///< cached settled pile; default <scene stem>.pile.h5
     std::string backend = "cpu";
     std::vector<int> replicas = {1, 8, 64, 256, 1024};  ///< pool sizes (CUDA)
+    bool decomposition = false;  ///< time the domain decomposition over the MPI ranks
 };
 int bench_command(const BenchOptions& options);
 

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
                                                       "CUDA: also the replica pool)");
     bench_cmd->add_option("--backend,-b", bench.backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
     bench_cmd->add_option("--replicas", bench.replicas, "replica pool sizes to time (cuda)");
+    bench_cmd->add_flag("--decomposition", bench.decomposition,
+                        "time one scene decomposed over the MPI ranks (run under mpirun), with "
+                        "slabs and with the METIS map, from a lattice pile");
     bench_cmd->add_option("--scene", bench.scene, "scene to benchmark")->check(CLI::ExistingFile);
     bench_cmd->add_option("--threads", bench.threads, "thread counts to compare");
     bench_cmd->add_option("--steps", bench.steps, "timed steps per measurement");

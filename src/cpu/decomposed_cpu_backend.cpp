@@ -68,12 +68,29 @@ std::vector<T> from_bytes(const std::vector<char>& b) {
 /// contact rows, and the ghosts are re-planned; between rebuilds the ghosts' positions,
 /// velocities and flags are refreshed every step. Results are bit for bit those of one rank.
 template <class FS>
-class DecomposedCpuBackend final : public Backend {
+class DecomposedCpuBackend final : public DecomposedBackend {
 public:
     DecomposedCpuBackend(const SimParams& params, const Comm& comm, OwnershipMap map)
         : m_params(params), m_comm(comm), m_map(std::move(map)) {}
 
     std::string name() const override { return "cpu-decomposed"; }
+
+    DecompositionStats stats() const override {
+        DecompositionStats st = m_stats;
+        st.owned = 0;
+        st.ghosts = 0;
+        st.contacts = 0;
+        for (std::size_t i = 0; i < m_local.size(); ++i) {
+            if (!m_local.active[i]) continue;
+            if (m_owned[i]) {
+                ++st.owned;
+                st.contacts += m_rows.row_start[i + 1] - m_rows.row_start[i];
+            } else {
+                ++st.ghosts;
+            }
+        }
+        return st;
+    }
 
     /// Each rank passes its part of the state, possibly with particles that every rank passes
     /// alike (a new pour layer): every particle goes to the owner of its cell, and copies of
@@ -189,6 +206,7 @@ private:
     }
 
     void step(StepCounters& c) {
+        const double t0 = omp_get_wtime();
         ParticleStore& p = m_local;
         const Real dt = m_params.dt;
         int64_t exits = 0;
@@ -218,10 +236,15 @@ private:
         }
         const Real half_skin = m_params.skin / 2;
         if (m_comm.max(max_disp2) > half_skin * half_skin) {
+            const double m0 = omp_get_wtime();
             rebuild();
+            m_stats.migration_seconds += omp_get_wtime() - m0;
+            ++m_stats.rebuilds;
             ++c.rebuilds;
         } else {
+            const double h0 = omp_get_wtime();
             refresh_ghosts();
+            m_stats.halo_seconds += omp_get_wtime() - h0;
         }
         compute_forces<FS>(m_params, m_baffle_closed, p, m_rows, m_owned.data());
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -230,6 +253,8 @@ private:
             if constexpr (FS::kFriction)
                 half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
         }
+        m_stats.step_seconds += omp_get_wtime() - t0;
+        ++m_stats.steps;
     }
 
     /// Migration: every owned particle goes to the owner of its cell with its row; removed
@@ -409,6 +434,7 @@ private:
     std::vector<std::vector<int32_t>> m_send;         ///< owned local indices sent to each rank
     std::vector<std::vector<int32_t>> m_ghost_slots;  ///< local indices of each rank's ghosts
     bool m_baffle_closed = true;
+    DecompositionStats m_stats;
 };
 
 }  // namespace
@@ -420,9 +446,11 @@ OwnershipMap default_slab_map(const SimParams& params, int ranks) {
     return make_slab_map(grid, std::vector<double>(grid.cells(), 0.0), ranks);
 }
 
-std::unique_ptr<Backend> make_decomposed_cpu_backend(const Features& features, const SimParams& params,
-                                                     const Comm& comm, const OwnershipMap& map) {
-    return dispatch_features(features, [&](auto fs) -> std::unique_ptr<Backend> {
+std::unique_ptr<DecomposedBackend> make_decomposed_cpu_backend(const Features& features,
+                                                               const SimParams& params,
+                                                               const Comm& comm,
+                                                               const OwnershipMap& map) {
+    return dispatch_features(features, [&](auto fs) -> std::unique_ptr<DecomposedBackend> {
         return std::make_unique<DecomposedCpuBackend<decltype(fs)>>(params, comm, map);
     });
 }

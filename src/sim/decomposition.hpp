@@ -13,12 +13,28 @@ namespace hopper {
 /// cells of the ghost width 2 r_max + skin.
 OwnershipMap default_slab_map(const SimParams& params, int ranks);
 
+/// Where one rank's time went, and what it holds (for the decomposition benchmark).
+struct DecompositionStats {
+    int64_t steps = 0, rebuilds = 0;
+    double step_seconds = 0;       ///< whole steps
+    double halo_seconds = 0;       ///< ghost refreshes between rebuilds
+    double migration_seconds = 0;  ///< rebuilds: migration, ghost planning and rows
+    int64_t owned = 0, ghosts = 0, contacts = 0;  ///< now
+};
+
+/// A backend of one rank of a decomposition.
+class DecomposedBackend : public Backend {
+public:
+    virtual DecompositionStats stats() const = 0;
+};
+
 /// The CPU backend of one rank of a domain decomposition (src/cpu/decomposed_cpu_backend.cpp):
 /// owned particles and ghosts in one id-ordered store, migration with wall histories and
 /// contact rows at each rebuild, ghosts refreshed every step. Same results, bit for bit, as
 /// the one-rank backend.
-std::unique_ptr<Backend> make_decomposed_cpu_backend(const Features& features,
-                                                     const SimParams& params, const Comm& comm,
-                                                     const OwnershipMap& map);
+std::unique_ptr<DecomposedBackend> make_decomposed_cpu_backend(const Features& features,
+                                                               const SimParams& params,
+                                                               const Comm& comm,
+                                                               const OwnershipMap& map);
 
 }  // namespace hopper
