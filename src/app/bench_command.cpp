@@ -174,7 +174,8 @@ struct RankTiming {
 int bench_decomposition(const BenchOptions& o) {
     const Comm& comm = world_comm();
     SceneDesc scene = load_scene(o.scene);
-    scene.pour_mode = PourMode::Lattice;  // a pile in place, no pouring
+    scene.pour_mode = PourMode::Lattice;  // a loose pile in place, no pouring
+    scene.pour_height *= 1.6;             // the loose lattice is taller than the poured pile
     const Features f = derive_features(scene);
     const SimParams prm = make_sim_params(scene);
     SimState pile;
