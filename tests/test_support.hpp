@@ -21,6 +21,29 @@ inline std::string study_particles_yaml(double restitution) {
 /// A scene from YAML text (parsed and validated like a file).
 inline SceneDesc scene(const std::string& yaml) { return parse_scene(yaml, "<test>"); }
 
+/// 250 softened spheres (E = 0.7 GPa) as a jittered lattice in an 8 d funnel with a 2.4 d
+/// orifice: within a few thousand steps it falls onto the baffle and the walls and forms a
+/// contact network; opened, it flows out.
+inline SceneDesc lattice_pile() {
+    return scene(R"(particles:
+  count: 250
+  diameter: 1.0e-3
+  density: 2500
+  young_modulus: 0.7e9
+  poisson_ratio: 0.25
+  friction: 0.2
+  restitution: 0.8
+funnel:
+  diameter: 8 d
+  orifice_diameter: 2.4 d
+time_step: 2.0e-6
+pour:
+  mode: lattice
+  height: 16 d
+  seed: 5
+)");
+}
+
 /// A backend loaded with the scene's initial particles (Given or Lattice mode).
 struct Engine {
     SceneDesc scene;

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <unordered_set>
 
+#include "core/bytes.hpp"
 #include "cpu/contact_rows_builder.hpp"
 #include "cpu/force_loops.hpp"
 #include "mpi/halo_plan.hpp"
@@ -45,19 +46,6 @@ struct GhostUpdate {
     Vec3 x, v, w;
     uint8_t active;
 };
-
-template <class T>
-std::vector<char> to_bytes(const std::vector<T>& v) {
-    std::vector<char> b(v.size() * sizeof(T));
-    if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
-    return b;
-}
-template <class T>
-std::vector<T> from_bytes(const std::vector<char>& b) {
-    std::vector<T> v(b.size() / sizeof(T));
-    if (!v.empty()) std::memcpy(v.data(), b.data(), b.size());
-    return v;
-}
 
 /// The CPU backend for one rank of a domain decomposition (design.md "Domain decomposition").
 /// The local store holds this rank's owned particles and its ghosts together, in id order, so

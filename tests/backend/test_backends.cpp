@@ -31,28 +31,6 @@ protected:
     BackendKind kind() const { return GetParam(); }
 };
 
-/// A 250-particle jittered lattice in the tiny funnel: it falls onto the baffle and the walls
-/// and forms a contact network within a few thousand steps.
-SceneDesc lattice_pile() {
-    return test::scene(R"(particles:
-  count: 250
-  diameter: 1.0e-3
-  density: 2500
-  young_modulus: 0.7e9
-  poisson_ratio: 0.25
-  friction: 0.2
-  restitution: 0.8
-funnel:
-  diameter: 8 d
-  orifice_diameter: 2.4 d
-time_step: 2.0e-6
-pour:
-  mode: lattice
-  height: 16 d
-  seed: 5
-)");
-}
-
 /// A small clogging hopper (the e2e tests' tiny scene).
 SceneDesc tiny_hopper() { return load_scene(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml"); }
 
@@ -79,7 +57,7 @@ int64_t short_steps() {
 }
 
 TEST_P(BackendTest, ShortRunAgreesWithCpuReference) {
-    const SceneDesc s = lattice_pile();
+    const SceneDesc s = test::lattice_pile();
     const int64_t steps = short_steps();
     const SimState ref = short_run(s, BackendKind::Cpu, steps);
     const SimState got = short_run(s, kind(), steps);
@@ -103,7 +81,7 @@ TEST_P(BackendTest, ShortRunAgreesWithCpuReference) {
 }
 
 TEST_P(BackendTest, StoredStateContinuesBitForBit) {
-    const SceneDesc s = lattice_pile();
+    const SceneDesc s = test::lattice_pile();
     test::Engine whole(s, true, kind());
     whole.advance(8000);
     test::Engine first(s, true, kind());

@@ -38,29 +38,9 @@ std::map<int64_t, Snapshot> gather_state(const Comm& comm, const Backend& b) {
     return out;
 }
 
-SceneDesc lattice_pile() {
-    return test::scene(R"(particles:
-  count: 250
-  diameter: 1.0e-3
-  density: 2500
-  young_modulus: 0.7e9
-  poisson_ratio: 0.25
-  friction: 0.2
-  restitution: 0.8
-funnel:
-  diameter: 8 d
-  orifice_diameter: 2.4 d
-time_step: 2.0e-6
-pour:
-  mode: lattice
-  height: 16 d
-  seed: 5
-)");
-}
-
 TEST(DecomposedRun, ParticlesMatchOneRankBitForBit) {
     const Comm& comm = world_comm();
-    const SceneDesc s = lattice_pile();
+    const SceneDesc s = test::lattice_pile();
     const SimParams prm = make_sim_params(s);
     const Features f = derive_features(s);
     auto run = [&](std::unique_ptr<Backend> b) {

@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "core/bytes.hpp"
 #include "mpi/halo_plan.hpp"
 #include "sim/comm.hpp"
 
@@ -38,19 +39,6 @@ std::vector<Record> all_particles(int n, unsigned seed) {
     return p;
 }
 
-template <class T>
-std::vector<char> bytes_of(const std::vector<T>& v) {
-    std::vector<char> b(v.size() * sizeof(T));
-    if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
-    return b;
-}
-template <class T>
-std::vector<T> from_bytes(const std::vector<char>& b) {
-    std::vector<T> v(b.size() / sizeof(T));
-    if (!v.empty()) std::memcpy(v.data(), b.data(), b.size());
-    return v;
-}
-
 std::vector<OwnershipMap> maps(const std::vector<Record>& all, int ranks) {
     const CoarseGrid g = make_coarse_grid(7.5e-3, 0, 45e-3, kGhost);
     std::vector<Vec3> x;
@@ -79,7 +67,7 @@ TEST(HaloExchange, EveryGhostIsTheOwnersParticleAndNoneIsMissing) {
         for (int r = 0; r < comm.size(); ++r) {
             std::vector<Record> out;
             for (int32_t i : plan.send[r]) out.push_back(mine[i]);
-            send[r] = bytes_of(out);
+            send[r] = to_bytes(out);
         }
         std::map<int64_t, Record> ghosts;
         const auto received = comm.exchange(send);
@@ -130,7 +118,7 @@ TEST(HaloExchange, MigrationDeliversEachParticleOnceWithWhatItCarries) {
         ++kept_local;
     }
     std::vector<std::vector<char>> send;
-    for (const auto& o : out) send.push_back(bytes_of(o));
+    for (const auto& o : out) send.push_back(to_bytes(o));
     int64_t arrived = 0;
     for (const auto& b : comm.exchange(send))
         for (const Record& r : from_bytes<Record>(b)) {
