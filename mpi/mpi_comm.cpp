@@ -47,6 +47,11 @@ public:
         mpi_check(MPI_Allreduce(&local, &m, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
         return m;
     }
+    void sum(std::vector<double>& values) const override {
+        mpi_check(MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()),
+                                MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
+                  "MPI_Allreduce");
+    }
     void barrier() const override { mpi_check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier"); }
     std::vector<char> gather(const std::vector<char>& local) const override {
         const int n = static_cast<int>(local.size());

@@ -58,8 +58,9 @@ struct GhostUpdate {
 template <class FS>
 class DecomposedCpuBackend final : public DecomposedBackend {
 public:
-    DecomposedCpuBackend(const SimParams& params, const Comm& comm, OwnershipMap map)
-        : m_params(params), m_comm(comm), m_map(std::move(map)) {}
+    DecomposedCpuBackend(const SimParams& params, const Comm& comm, OwnershipMap map,
+                         int rebalance_every)
+        : m_params(params), m_comm(comm), m_map(std::move(map)), m_rebalance_every(rebalance_every) {}
 
     std::string name() const override { return "cpu-decomposed"; }
 
@@ -247,7 +248,25 @@ private:
 
     /// Migration: every owned particle goes to the owner of its cell with its row; removed
     /// particles are dropped wherever they are.
+    /// New boundaries from the measured cost (particles + listed contacts per coarse cell, summed
+    /// over the ranks), by the same method as the current map. Ownership never changes a result.
+    void rebalance() {
+        const CoarseGrid& g = m_map.grid;
+        std::vector<double> cost(g.cells(), 0.0);
+        for (std::size_t i = 0; i < m_local.size(); ++i)
+            if (m_owned[i] && m_local.active[i])
+                cost[g.cell_of(m_local.position[i])] += 1 + double(m_rows.row_start[i + 1] - m_rows.row_start[i]);
+        m_comm.sum(cost);
+        m_map = m_map.method == "graph" ? make_graph_map(g, cost, m_comm.size())
+                                        : make_slab_map(g, cost, m_comm.size());
+        ++m_stats.rebalances;
+    }
+
     void rebuild() {
+        if (m_rebalance_every > 0 && ++m_rebuilds_since_balance >= m_rebalance_every) {
+            rebalance();
+            m_rebuilds_since_balance = 0;
+        }
         const ParticleStore& p = m_local;
         const int R = m_comm.size();
         std::vector<std::vector<MigrantRecord>> out(R);
@@ -422,6 +441,8 @@ private:
     std::vector<std::vector<int32_t>> m_send;         ///< owned local indices sent to each rank
     std::vector<std::vector<int32_t>> m_ghost_slots;  ///< local indices of each rank's ghosts
     bool m_baffle_closed = true;
+    int m_rebalance_every = 0;         ///< rebuilds between rebalances (0: never)
+    int m_rebuilds_since_balance = 0;
     DecompositionStats m_stats;
 };
 
@@ -437,9 +458,10 @@ OwnershipMap default_slab_map(const SimParams& params, int ranks) {
 std::unique_ptr<DecomposedBackend> make_decomposed_cpu_backend(const Features& features,
                                                                const SimParams& params,
                                                                const Comm& comm,
-                                                               const OwnershipMap& map) {
+                                                               const OwnershipMap& map,
+                                                               int rebalance_every) {
     return dispatch_features(features, [&](auto fs) -> std::unique_ptr<DecomposedBackend> {
-        return std::make_unique<DecomposedCpuBackend<decltype(fs)>>(params, comm, map);
+        return std::make_unique<DecomposedCpuBackend<decltype(fs)>>(params, comm, map, rebalance_every);
     });
 }
 

@@ -16,6 +16,8 @@ public:
     virtual int size() const = 0;
     virtual int64_t sum(int64_t local) const = 0;
     virtual Real max(Real local) const = 0;
+    /// Element-wise sum over the ranks, in place (the same on every rank).
+    virtual void sum(std::vector<double>& values) const = 0;
     virtual void barrier() const = 0;
     /// Every rank's bytes, concatenated in rank order, on rank 0 (empty elsewhere).
     virtual std::vector<char> gather(const std::vector<char>& local) const = 0;
@@ -29,6 +31,7 @@ public:
     int size() const override { return 1; }
     int64_t sum(int64_t local) const override { return local; }
     Real max(Real local) const override { return local; }
+    void sum(std::vector<double>&) const override {}
     void barrier() const override {}
     std::vector<char> gather(const std::vector<char>& local) const override { return local; }
     std::vector<std::vector<char>> exchange(const std::vector<std::vector<char>>& send) const override {

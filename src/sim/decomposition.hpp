@@ -15,7 +15,7 @@ OwnershipMap default_slab_map(const SimParams& params, int ranks);
 
 /// Where one rank's time went, and what it holds (for the decomposition benchmark).
 struct DecompositionStats {
-    int64_t steps = 0, rebuilds = 0;
+    int64_t steps = 0, rebuilds = 0, rebalances = 0;
     double step_seconds = 0;       ///< whole steps
     double halo_seconds = 0;       ///< ghost refreshes between rebuilds
     double migration_seconds = 0;  ///< rebuilds: migration, ghost planning and rows
@@ -31,10 +31,12 @@ public:
 /// The CPU backend of one rank of a domain decomposition (src/cpu/decomposed_cpu_backend.cpp):
 /// owned particles and ghosts in one id-ordered store, migration with wall histories and
 /// contact rows at each rebuild, ghosts refreshed every step. Same results, bit for bit, as
-/// the one-rank backend.
+/// the one-rank backend. Every `rebalance_every` rebuilds (0: never) the boundaries move to
+/// balance the measured cost, as the pile drains.
 std::unique_ptr<DecomposedBackend> make_decomposed_cpu_backend(const Features& features,
                                                                const SimParams& params,
                                                                const Comm& comm,
-                                                               const OwnershipMap& map);
+                                                               const OwnershipMap& map,
+                                                               int rebalance_every = 20);
 
 }  // namespace hopper

@@ -38,28 +38,32 @@ std::map<int64_t, Snapshot> gather_state(const Comm& comm, const Backend& b) {
     return out;
 }
 
-TEST(DecomposedRun, ParticlesMatchOneRankBitForBit) {
+/// The lattice pile falls onto the baffle through the slab boundaries and, opened, out of the
+/// orifice: on `backend` and on the one-rank CPU backend; positions, velocities and spins
+/// must agree bit for bit.
+void expect_one_rank_particles(std::unique_ptr<DecomposedBackend> split, const char* what) {
     const Comm& comm = world_comm();
     const SceneDesc s = test::lattice_pile();
-    const SimParams prm = make_sim_params(s);
     const Features f = derive_features(s);
-    auto run = [&](std::unique_ptr<Backend> b) {
+    auto run = [&](Backend& b) {
         SimState state;
         state.particles.rotation = f.friction;
         Pourer(s, 0).insert(state.particles, -1e300);
-        b->load(state);
+        b.load(state);
         StepCounters c;
-        b->advance(10000, c);  // the pile falls onto the baffle, through the slab boundaries
-        b->set_baffle(false);
-        b->advance(10000, c);  // and out of the orifice
-        return std::make_pair(std::move(b), c);
+        b.advance(10000, c);
+        b.set_baffle(false);
+        b.advance(10000, c);
+        return c;
     };
-    auto [split, c_split] = run(make_decomposed_cpu_backend(f, prm, comm, default_slab_map(prm, comm.size())));
+    const StepCounters c_split = run(*split);
     const auto got = gather_state(comm, *split);
-    auto [whole, c_whole] = run(make_cpu_backend(f, prm));
+    auto whole = make_cpu_backend(f, make_sim_params(s));
+    const StepCounters c_whole = run(*whole);
     EXPECT_EQ(c_split.exits, c_whole.exits);
     EXPECT_EQ(c_split.last_exit_step, c_whole.last_exit_step);
     EXPECT_EQ(c_split.rebuilds, c_whole.rebuilds);
+    const int64_t rebalances = comm.sum(split->stats().rebalances);
     if (comm.rank() != 0) return;
     SimState ref;
     whole->store(ref);
@@ -68,15 +72,42 @@ TEST(DecomposedRun, ParticlesMatchOneRankBitForBit) {
         if (!ref.particles.active[i]) continue;
         ++active;
         const auto it = got.find(ref.particles.id[i]);
-        ASSERT_NE(it, got.end()) << "particle " << ref.particles.id[i] << " lost";
-        EXPECT_EQ(0, std::memcmp(&it->second.x, &ref.particles.position[i], sizeof(Vec3)));
-        EXPECT_EQ(0, std::memcmp(&it->second.v, &ref.particles.velocity[i], sizeof(Vec3)));
-        EXPECT_EQ(0, std::memcmp(&it->second.w, &ref.particles.omega[i], sizeof(Vec3)));
+        ASSERT_NE(it, got.end()) << what << ": particle " << ref.particles.id[i] << " lost";
+        EXPECT_EQ(0, std::memcmp(&it->second.x, &ref.particles.position[i], sizeof(Vec3))) << what;
+        EXPECT_EQ(0, std::memcmp(&it->second.v, &ref.particles.velocity[i], sizeof(Vec3))) << what;
+        EXPECT_EQ(0, std::memcmp(&it->second.w, &ref.particles.omega[i], sizeof(Vec3))) << what;
     }
     EXPECT_EQ(got.size(), active);
     EXPECT_GT(c_whole.exits, 0);
-    std::printf("%d rank(s): %zu particles identical to one rank after 20000 steps, %lld out\n",
-                comm.size(), active, static_cast<long long>(c_whole.exits));
+    std::printf("%s, %d rank(s): %zu particles identical to one rank after 20000 steps, %lld out, "
+                "%lld rebalances\n",
+                what, comm.size(), active, static_cast<long long>(c_whole.exits),
+                static_cast<long long>(rebalances));
+}
+
+TEST(DecomposedRun, ParticlesMatchOneRankBitForBit) {
+    const Comm& comm = world_comm();
+    const SceneDesc s = test::lattice_pile();
+    const SimParams prm = make_sim_params(s);
+    expect_one_rank_particles(make_decomposed_cpu_backend(derive_features(s), prm, comm,
+                                                          default_slab_map(prm, comm.size()), 0),
+                              "even slabs");
+}
+
+TEST(DecomposedRun, RunTimeRebalancingAndTheGraphMapChangeNoBit) {
+    const Comm& comm = world_comm();
+    const SceneDesc s = test::lattice_pile();
+    const SimParams prm = make_sim_params(s);
+    const OwnershipMap slabs = default_slab_map(prm, comm.size());
+    // boundaries moved by the measured cost at every rebuild
+    expect_one_rank_particles(make_decomposed_cpu_backend(derive_features(s), prm, comm, slabs, 1),
+                              "slabs rebalanced at every rebuild");
+#ifdef HOPPER_WITH_METIS
+    const OwnershipMap graph =
+        make_graph_map(slabs.grid, std::vector<double>(slabs.grid.cells(), 1.0), comm.size());
+    expect_one_rank_particles(make_decomposed_cpu_backend(derive_features(s), prm, comm, graph, 1),
+                              "METIS map, repartitioned at every rebuild");
+#endif
 }
 
 TEST(DecomposedRun, HopperRowMatchesOneRank) {
