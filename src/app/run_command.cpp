@@ -100,8 +100,13 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     if (o.checkpoint_every > 0 || !o.restart.empty() || scene.snapshot_every > 0)
         throw RunError("checkpoints, restarts and snapshots of a run over several ranks are not "
                        "gathered yet; run without them (or on one rank)");
-    const OwnershipMap map = default_slab_map(params, comm.size());
-    ReplicaRun replica(scene, make_decomposed_cpu_backend(features, params, comm, map), 0, comm);
+    OwnershipMap map = default_slab_map(params, comm.size());
+    if (scene.decomposition_graph)
+        map = make_graph_map(map.grid, std::vector<double>(map.grid.cells(), 1.0), comm.size());
+    ReplicaRun replica(scene,
+                       make_decomposed_cpu_backend(features, params, comm, map,
+                                                   static_cast<int>(scene.rebalance_every)),
+                       0, comm);
     const bool writer = comm.rank() == 0;
     std::unique_ptr<ResultsFile> results;
     if (writer) results = std::make_unique<ResultsFile>(out, scene, features, /*reopen=*/false);
@@ -120,8 +125,9 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     if (writer) {
         results->append(r);
         print_row(r);
-        fmt::print("{} steps in {:.1f} s wall on {} ranks (slabs along the funnel axis); results "
-                   "in {}\n", r.steps, r.wall_seconds, comm.size(), out);
+        fmt::print("{} steps in {:.1f} s wall on {} ranks ({}); results in {}\n", r.steps,
+                   r.wall_seconds, comm.size(),
+                   scene.decomposition_graph ? "METIS map" : "slabs along the funnel axis", out);
     }
     return kExitOk;
 }

@@ -75,6 +75,10 @@ struct SceneDesc {
     Real clog_region = 3;        ///< "near": within this many orifice diameters of its centre
     Real discharge_time_limit = 5.0;  ///< censored after this long without a clog [s]
 
+    // domain decomposition (runs over several MPI ranks)
+    bool decomposition_graph = false;  ///< the METIS map instead of slabs along the axis
+    int64_t rebalance_every = 20;      ///< rebuilds between rebalances by measured cost (0: never)
+
     // output and bookkeeping
     int64_t check_every = 200;     ///< steps between stage checks
     int64_t snapshot_every = 0;    ///< steps between snapshots; 0 = none

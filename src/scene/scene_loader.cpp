@@ -207,6 +207,15 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     require(s.discharge_time_limit > s.clog_window, dis, "time_limit",
             "must be longer than the clog window");
 
+    YamlSection decomp = top.section("decomposition");
+    const std::string method = decomp.text("method", "slabs");
+    if (method == "graph") s.decomposition_graph = true;
+    else if (method != "slabs")
+        decomp.fail("method", "'" + method + "' is not a decomposition: use slabs or graph");
+    s.rebalance_every = decomp.integer("rebalance_every", s.rebalance_every);
+    require(s.rebalance_every >= 0, decomp, "rebalance_every", "must be >= 0 (0: never)");
+    decomp.reject_unknown_keys();
+
     YamlSection out = top.section("output");
     s.check_every = out.integer("check_every", s.check_every);
     s.snapshot_every = out.integer("snapshot_every", 0);

@@ -62,6 +62,14 @@ TEST(Scene, UnknownKeyNamesTheKeyAndTheAcceptedOnes) {
     expect_error(replace(kBase, "  diameter: 10 d", "  diameter: 10 d\n  diamter: 3"), 6, "unknown key 'funnel.diamter'");
 }
 
+TEST(Scene, DecompositionMethodIsSlabsOrGraph) {
+    expect_error(kBase + "decomposition:\n  method: metis\n", 10, "'metis' is not a decomposition");
+    expect_error(kBase + "decomposition:\n  rebalance_every: -1\n", 10, "rebalance_every: must be >= 0");
+    const SceneDesc s = parse_scene(kBase + "decomposition:\n  method: graph\n  rebalance_every: 0\n", "<t>");
+    EXPECT_TRUE(s.decomposition_graph);
+    EXPECT_EQ(s.rebalance_every, 0);
+}
+
 TEST(Scene, NegativeRadiusOrDiameter) {
     expect_error(replace(kBase, "diameter: 1.0e-3", "diameter: -1.0e-3"), 3, "particles.diameter: must be positive");
 }
