@@ -1,4 +1,6 @@
 #pragma once
+#include <gtest/gtest.h>
+
 #include <string>
 #include <vector>
 
@@ -8,6 +10,7 @@
 #include "sim/backend.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/pour.hpp"
+#include "sim/replica_result.hpp"
 
 namespace hopper::test {
 
@@ -69,5 +72,17 @@ struct Engine {
         return s;
     }
 };
+
+/// Two result rows of the same replica agree in every simulated quantity (not the wall time).
+inline void expect_same_row(const ReplicaResult& a, const ReplicaResult& b) {
+    EXPECT_EQ(a.replica, b.replica);
+    EXPECT_EQ(a.reason, b.reason);
+    EXPECT_EQ(a.avalanche_size, b.avalanche_size);
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.clog_time, b.clog_time);
+    EXPECT_EQ(a.pour_time, b.pour_time);
+    EXPECT_EQ(a.settle_time, b.settle_time);
+    EXPECT_EQ(a.particles_remaining, b.particles_remaining);
+}
 
 }  // namespace hopper::test

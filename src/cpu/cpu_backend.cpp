@@ -82,30 +82,10 @@ public:
 private:
     void step(StepCounters& c) {
         ParticleStore& p = m_state.particles;
-        const int64_t n = static_cast<int64_t>(p.size());
         const SimParams& prm = m_params;
-        const Real dt = prm.dt;
-        int64_t exits = 0;
-        Real max_disp2 = 0;
-#pragma omp parallel for reduction(+ : exits) reduction(max : max_disp2) schedule(static)
-        for (int64_t i = 0; i < n; ++i) {
-            if (!p.active[i]) continue;
-            const Real inv_m = 1 / p.mass[i];
-            half_kick(p.velocity[i], p.force[i], inv_m, dt);
-            if constexpr (FS::kFriction)
-                half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
-            drift(p.position[i], p.velocity[i], dt);
-            const Real z = p.position[i].z;
-            if (!p.exited[i] && z < prm.exit_z) {
-                p.exited[i] = 1;
-                ++exits;
-            }
-            if (z < prm.removal_z) {
-                p.active[i] = 0;  // out of the simulation from this step on
-                continue;
-            }
-            max_disp2 = std::max(max_disp2, norm2(p.position[i] - m_reference[i]));
-        }
+        const FirstHalfStep first = kick_drift<FS>(prm, p, m_reference);
+        const int64_t exits = first.exits;
+        const Real max_disp2 = first.max_disp2;
         ++c.step;
         if (exits > 0) {
             c.exits += exits;
@@ -119,14 +99,7 @@ private:
             ++c.rebuilds;
         }
         compute_forces<FS>(prm, m_baffle_closed, p, m_state.rows);
-        const int64_t m = static_cast<int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-        for (int64_t i = 0; i < m; ++i) {
-            if (!p.active[i]) continue;
-            half_kick(p.velocity[i], p.force[i], 1 / p.mass[i], dt);
-            if constexpr (FS::kFriction)
-                half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
-        }
+        second_kick<FS>(prm, p);
     }
 
     void rebuild(const ContactRows& old_rows, const std::vector<int32_t>& old_of_new) {

@@ -197,26 +197,9 @@ private:
     void step(StepCounters& c) {
         const double t0 = omp_get_wtime();
         ParticleStore& p = m_local;
-        const Real dt = m_params.dt;
-        int64_t exits = 0;
-        Real max_disp2 = 0;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (!m_owned[i] || !p.active[i]) continue;
-            half_kick(p.velocity[i], p.force[i], 1 / p.mass[i], dt);
-            if constexpr (FS::kFriction)
-                half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
-            drift(p.position[i], p.velocity[i], dt);
-            const Real z = p.position[i].z;
-            if (!p.exited[i] && z < m_params.exit_z) {
-                p.exited[i] = 1;
-                ++exits;
-            }
-            if (z < m_params.removal_z) {
-                p.active[i] = 0;
-                continue;
-            }
-            max_disp2 = std::max(max_disp2, norm2(p.position[i] - m_reference[i]));
-        }
+        const FirstHalfStep first = kick_drift<FS>(m_params, p, m_reference, m_owned.data());
+        int64_t exits = first.exits;
+        const Real max_disp2 = first.max_disp2;
         ++c.step;
         exits = m_comm.sum(exits);
         if (exits > 0) {
@@ -236,18 +219,11 @@ private:
             m_stats.halo_seconds += omp_get_wtime() - h0;
         }
         compute_forces<FS>(m_params, m_baffle_closed, p, m_rows, m_owned.data());
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (!m_owned[i] || !p.active[i]) continue;
-            half_kick(p.velocity[i], p.force[i], 1 / p.mass[i], dt);
-            if constexpr (FS::kFriction)
-                half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
-        }
+        second_kick<FS>(m_params, p, m_owned.data());
         m_stats.step_seconds += omp_get_wtime() - t0;
         ++m_stats.steps;
     }
 
-    /// Migration: every owned particle goes to the owner of its cell with its row; removed
-    /// particles are dropped wherever they are.
     /// New boundaries from the measured cost (particles + listed contacts per coarse cell, summed
     /// over the ranks), by the same method as the current map. Ownership never changes a result.
     void rebalance() {
@@ -262,6 +238,8 @@ private:
         ++m_stats.rebalances;
     }
 
+    /// Migration: every owned particle goes to the owner of its cell with its row; removed
+    /// particles are dropped wherever they are.
     void rebuild() {
         if (m_rebalance_every > 0 && ++m_rebuilds_since_balance >= m_rebalance_every) {
             rebalance();

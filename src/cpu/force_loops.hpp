@@ -1,5 +1,9 @@
 #pragma once
+#include <algorithm>
+#include <vector>
+
 #include "model/sim_params.hpp"
+#include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
 #include "state/particle_store.hpp"
 
@@ -26,6 +30,57 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
         const ForceTorque ft = particle_forces<FS>(fp, prm.funnel, baffle_closed, view, i, row, wall);
         p.force[i] = ft.force;
         if constexpr (FS::kFriction) p.torque[i] = ft.torque;
+    }
+}
+
+/// What the first half of a step reports.
+struct FirstHalfStep {
+    int64_t exits = 0;     ///< particles counted out of the orifice this step
+    Real max_disp2 = 0;    ///< largest squared displacement since the last rebuild
+};
+
+/// Velocity Verlet's first half kick and drift of every active particle (with `owned`, only
+/// those with owned[i] != 0), counting the exits below the orifice and removing particles
+/// below the outlet.
+template <class FS>
+FirstHalfStep kick_drift(const SimParams& prm, ParticleStore& p, const std::vector<Vec3>& reference,
+                         const uint8_t* owned = nullptr) {
+    const int64_t n = static_cast<int64_t>(p.size());
+    const Real dt = prm.dt;
+    int64_t exits = 0;
+    Real max_disp2 = 0;
+#pragma omp parallel for reduction(+ : exits) reduction(max : max_disp2) schedule(static)
+    for (int64_t i = 0; i < n; ++i) {
+        if (!p.active[i] || (owned && !owned[i])) continue;
+        const Real inv_m = 1 / p.mass[i];
+        half_kick(p.velocity[i], p.force[i], inv_m, dt);
+        if constexpr (FS::kFriction)
+            half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
+        drift(p.position[i], p.velocity[i], dt);
+        const Real z = p.position[i].z;
+        if (!p.exited[i] && z < prm.exit_z) {
+            p.exited[i] = 1;
+            ++exits;
+        }
+        if (z < prm.removal_z) {
+            p.active[i] = 0;  // out of the simulation from this step on
+            continue;
+        }
+        max_disp2 = std::max(max_disp2, norm2(p.position[i] - reference[i]));
+    }
+    return {exits, max_disp2};
+}
+
+/// The second half kick of every active (owned) particle.
+template <class FS>
+void second_kick(const SimParams& prm, ParticleStore& p, const uint8_t* owned = nullptr) {
+    const int64_t n = static_cast<int64_t>(p.size());
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < n; ++i) {
+        if (!p.active[i] || (owned && !owned[i])) continue;
+        half_kick(p.velocity[i], p.force[i], 1 / p.mass[i], prm.dt);
+        if constexpr (FS::kFriction)
+            half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), prm.dt);
     }
 }
 

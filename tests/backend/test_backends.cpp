@@ -104,17 +104,6 @@ TEST_P(BackendTest, StoredStateContinuesBitForBit) {
     EXPECT_EQ(c.step, whole.counters.step);
 }
 
-void expect_same_row(const ReplicaResult& a, const ReplicaResult& b) {
-    EXPECT_EQ(a.replica, b.replica);
-    EXPECT_EQ(a.reason, b.reason);
-    EXPECT_EQ(a.avalanche_size, b.avalanche_size);
-    EXPECT_EQ(a.steps, b.steps);
-    EXPECT_EQ(a.clog_time, b.clog_time);
-    EXPECT_EQ(a.pour_time, b.pour_time);
-    EXPECT_EQ(a.settle_time, b.settle_time);
-    EXPECT_EQ(a.particles_remaining, b.particles_remaining);
-}
-
 ReplicaResult cpu_row(const SceneDesc& s, uint32_t replica) {
     ReplicaRun run(s, make_cpu_backend(derive_features(s), make_sim_params(s)), replica);
     return run.run();
@@ -127,7 +116,7 @@ TEST_P(BackendTest, HopperReplicaGivesTheCpuRow) {
     EXPECT_EQ(r.reason, EndReason::Clogged);
     EXPECT_GT(r.avalanche_size, 0);
     EXPECT_LT(r.avalanche_size, s.count);
-    if (kind() != BackendKind::Cpu) expect_same_row(r, cpu_row(s, 0));
+    if (kind() != BackendKind::Cpu) test::expect_same_row(r, cpu_row(s, 0));
 }
 
 TEST_P(BackendTest, PoolRowsDependOnlyOnTheReplica) {
@@ -148,8 +137,8 @@ TEST_P(BackendTest, PoolRowsDependOnlyOnTheReplica) {
     // the same seeds in a single slot, and on the CPU one by one, give the same rows
     if (kind() == BackendKind::Cpu) return;  // the CPU pool is the one-by-one reference
     auto single = make_replica_pool(kind(), s, 1);
-    single->run({jobs[2]}, [&](const ReplicaJob&, const ReplicaResult& r) { expect_same_row(r, rows[2]); });
-    for (uint32_t r = 0; r < 2; ++r) expect_same_row(rows[r], cpu_row(s, r));
+    single->run({jobs[2]}, [&](const ReplicaJob&, const ReplicaResult& r) { test::expect_same_row(r, rows[2]); });
+    for (uint32_t r = 0; r < 2; ++r) test::expect_same_row(rows[r], cpu_row(s, r));
 }
 
 std::vector<BackendKind> backends() {

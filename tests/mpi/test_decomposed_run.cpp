@@ -120,12 +120,7 @@ TEST(DecomposedRun, HopperRowMatchesOneRank) {
     const ReplicaResult a = split.run();
     ReplicaRun whole(s, make_cpu_backend(derive_features(s), prm));
     const ReplicaResult b = whole.run();
-    EXPECT_EQ(a.reason, b.reason);
-    EXPECT_EQ(a.avalanche_size, b.avalanche_size);
-    EXPECT_EQ(a.steps, b.steps);
-    EXPECT_EQ(a.clog_time, b.clog_time);
-    EXPECT_EQ(a.settle_time, b.settle_time);
-    EXPECT_EQ(a.particles_remaining, b.particles_remaining);
+    test::expect_same_row(a, b);
 }
 
 }  // namespace
