@@ -42,42 +42,7 @@ public:
         for (int64_t s = 0; s < steps; ++s) step(c);
     }
 
-    Observation observe() const override {
-        const ParticleStore& p = m_state.particles;
-        const int64_t n = static_cast<int64_t>(p.size());
-        int64_t active = 0, in_funnel = 0, energy = 0, nonfinite = 0, escaped = 0;
-        Real near = 0, top = -1e300, fastest = 0;
-        const Real unit = m_params.energy_unit, r_obs = m_params.observe_radius;
-#pragma omp parallel for reduction(+ : active, in_funnel, energy, nonfinite, escaped) \
-    reduction(max : near, top, fastest) schedule(static)
-        for (int64_t i = 0; i < n; ++i) {
-            if (!p.active[i]) continue;
-            ++active;
-            if (!p.exited[i]) ++in_funnel;
-            const Vec3 w = FS::kFriction ? p.omega[i] : Vec3{};
-            const ParticleObservation po = observe_particle(
-                m_params.funnel, p.position[i], p.velocity[i], w, p.radius[i], p.mass[i], unit, r_obs);
-            if (po.nonfinite) {
-                ++nonfinite;
-                continue;
-            }
-            energy += po.kinetic_energy;
-            escaped += po.escaped;
-            fastest = std::max(fastest, po.speed);
-            near = std::max(near, po.speed_near_orifice);
-            top = std::max(top, po.height);
-        }
-        Observation o;
-        o.active = active;
-        o.in_funnel = in_funnel;
-        o.kinetic_energy = energy;
-        o.max_speed_near_orifice = near;
-        o.max_height = top;
-        o.max_speed = fastest;
-        o.nonfinite = nonfinite;
-        o.escaped = escaped;
-        return o;
-    }
+    Observation observe() const override { return observe_particles<FS>(m_params, m_state.particles); }
 
 private:
     void step(StepCounters& c) {

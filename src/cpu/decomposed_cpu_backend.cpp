@@ -152,27 +152,7 @@ public:
     }
 
     Observation observe() const override {
-        const ParticleStore& p = m_local;
-        Observation o;
-        o.max_height = -1e300;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (!m_owned[i] || !p.active[i]) continue;
-            ++o.active;
-            if (!p.exited[i]) ++o.in_funnel;
-            const ParticleObservation po = observe_particle(
-                m_params.funnel, p.position[i], p.velocity[i], FS::kFriction ? p.omega[i] : Vec3{},
-                p.radius[i], p.mass[i], m_params.energy_unit, m_params.observe_radius);
-            if (po.nonfinite) {
-                ++o.nonfinite;
-                continue;
-            }
-            o.kinetic_energy += po.kinetic_energy;
-            o.escaped += po.escaped;
-            o.max_speed = std::max(o.max_speed, po.speed);
-            o.max_speed_near_orifice = std::max(o.max_speed_near_orifice, po.speed_near_orifice);
-            o.max_height = std::max(o.max_height, po.height);
-        }
-        return o;
+        return observe_particles<FS>(m_params, m_local, m_owned.data());
     }
 
 private:

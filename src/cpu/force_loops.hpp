@@ -5,6 +5,7 @@
 #include "model/sim_params.hpp"
 #include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
+#include "sim/observation.hpp"
 #include "state/particle_store.hpp"
 
 namespace hopper {
@@ -82,6 +83,46 @@ void second_kick(const SimParams& prm, ParticleStore& p, const uint8_t* owned = 
         if constexpr (FS::kFriction)
             half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), prm.dt);
     }
+}
+
+/// The stage machine's totals over every active (owned) particle: integer sums and maxima, so
+/// the thread count never changes a bit.
+template <class FS>
+Observation observe_particles(const SimParams& prm, const ParticleStore& p,
+                              const uint8_t* owned = nullptr) {
+    const int64_t n = static_cast<int64_t>(p.size());
+    int64_t active = 0, in_funnel = 0, energy = 0, nonfinite = 0, escaped = 0;
+    Real near = 0, top = -1e300, fastest = 0;
+    const Real unit = prm.energy_unit, r_obs = prm.observe_radius;
+#pragma omp parallel for reduction(+ : active, in_funnel, energy, nonfinite, escaped) \
+    reduction(max : near, top, fastest) schedule(static)
+    for (int64_t i = 0; i < n; ++i) {
+        if (!p.active[i] || (owned && !owned[i])) continue;
+        ++active;
+        if (!p.exited[i]) ++in_funnel;
+        const Vec3 w = FS::kFriction ? p.omega[i] : Vec3{};
+        const ParticleObservation po = observe_particle(
+            prm.funnel, p.position[i], p.velocity[i], w, p.radius[i], p.mass[i], unit, r_obs);
+        if (po.nonfinite) {
+            ++nonfinite;
+            continue;
+        }
+        energy += po.kinetic_energy;
+        escaped += po.escaped;
+        fastest = std::max(fastest, po.speed);
+        near = std::max(near, po.speed_near_orifice);
+        top = std::max(top, po.height);
+    }
+    Observation o;
+    o.active = active;
+    o.in_funnel = in_funnel;
+    o.kinetic_energy = energy;
+    o.max_speed_near_orifice = near;
+    o.max_height = top;
+    o.max_speed = fastest;
+    o.nonfinite = nonfinite;
+    o.escaped = escaped;
+    return o;
 }
 
 }  // namespace hopper
