@@ -35,6 +35,7 @@ struct DeviceView {
     Vec3* history[2];
     uint32_t *key, *key_sorted;
     int32_t *idx, *idx_sorted, *cell_start, *cell_end;
+    int64_t *id, *id_old;  ///< slot-local particle id at each position (now / before the reorder)
     SlotConfig* config;
     SlotStatus* status;
     SlotAccum* accum;
@@ -75,7 +76,7 @@ __global__ void kick_drift(V d) {
                     half_kick(d.w[i], d.t[i], 1 / sphere_inertia(m, d.radius[i]), d.fp.dt);
             }
         }
-        if (st.running && s == kPending && i - slot * d.n < st.stage.inserted) {
+        if (st.running && s == kPending && d.id[i] < st.stage.inserted) {
             s = kActive;
             d.state[i] = kActive;
         }
@@ -138,14 +139,22 @@ __global__ void cell_keys(V d) {
     const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     if (i >= d.total) return;
     const int64_t slot = i / d.n;
-    uint32_t key = kNoCell;
+    // particles out of the simulation park in the slot's last cell: every slot keeps its own
+    // index range through the sort
+    uint32_t cell = d.grid.cells_per_slot - 1;
     if (d.state[i] == kActive && d.status[slot].running) {
         const Vec3 x = d.x[i];
-        key = static_cast<uint32_t>(slot) * d.grid.cells_per_slot +
-              d.grid.cell(d.grid.cx(x.x), d.grid.cy(x.y), d.grid.cz(x.z));
+        cell = d.grid.cell(d.grid.cx(x.x), d.grid.cy(x.y), d.grid.cz(x.z));
     }
-    d.key[i] = key;
+    d.key[i] = static_cast<uint32_t>(slot) * d.grid.cells_per_slot + cell;
     d.idx[i] = static_cast<int32_t>(i);
+}
+
+/// dst[t] = src[order[t]]: one field moved into cell order.
+template <class T>
+__global__ void gather(const T* src, T* dst, const int32_t* order, int64_t n) {
+    const int64_t t = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (t < n) dst[t] = src[order[t]];
 }
 
 template <class V>
@@ -153,31 +162,32 @@ __global__ void cell_bounds(V d) {
     const int64_t k = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     if (k >= d.total) return;
     const uint32_t key = d.key_sorted[k];
-    if (key == kNoCell) return;
+    if (key % d.grid.cells_per_slot == d.grid.cells_per_slot - 1) return;  // parked
     if (k == 0 || d.key_sorted[k - 1] != key) d.cell_start[key] = static_cast<int32_t>(k);
     if (k == d.total - 1 || d.key_sorted[k + 1] != key) d.cell_end[key] = static_cast<int32_t>(k + 1);
 }
 
-/// New contact rows (partners within r_i + r_j + skin, sorted by partner index = id order in
-/// the slot) written to the other row buffer, each history carried over from the particle's
-/// old row by partner (a merge of two sorted lists, as on the CPU).
+/// New contact rows of the particle now at position t (the arrays are already in cell order):
+/// partners within r_i + r_j + skin, sorted by partner id, written to the other row buffer;
+/// each history carried over by partner id from the particle's old row, which sits at its old
+/// position (a merge of two id-sorted lists, as on the CPU).
 template <class FS, class V>
 __global__ void build_rows(V d) {
     const int64_t t = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     if (t >= d.total) return;
     const int cur = d.control->parity, nxt = 1 - cur;
-    const int64_t i = d.idx_sorted[t];
-    if (d.key_sorted[t] == kNoCell) {
-        d.count[nxt][i] = 0;
+    const CellGridSpec& g = d.grid;
+    if (d.key_sorted[t] % g.cells_per_slot == g.cells_per_slot - 1) {
+        d.count[nxt][t] = 0;
         return;
     }
-    const int64_t slot = i / d.n;
-    const Vec3 x = d.x[i];
-    const Real ri = d.radius[i];
-    const CellGridSpec& g = d.grid;
+    const int64_t slot = t / d.n;
+    const Vec3 x = d.x[t];
+    const Real ri = d.radius[t];
     const int cx = g.cx(x.x), cy = g.cy(x.y), cz = g.cz(x.z);
     const uint32_t base = static_cast<uint32_t>(slot) * g.cells_per_slot;
     int32_t cand[kMaxRow];
+    int64_t cand_id[kMaxRow];
     int c = 0;
     bool overflow = false;
     for (int z = max(cz - 1, 0); z <= min(cz + 1, g.nz - 1); ++z)
@@ -185,39 +195,47 @@ __global__ void build_rows(V d) {
             for (int xx = max(cx - 1, 0); xx <= min(cx + 1, g.nx - 1); ++xx) {
                 const uint32_t cell = base + g.cell(xx, y, z);
                 const int32_t end = d.cell_end[cell];
-                for (int32_t k = d.cell_start[cell]; k < end; ++k) {
-                    const int32_t j = d.idx_sorted[k];
-                    if (j == i) continue;
+                for (int32_t j = d.cell_start[cell]; j < end; ++j) {
+                    if (j == t) continue;
                     const Real cut = ri + d.radius[j] + d.skin;
                     if (norm2(d.x[j] - x) >= cut * cut) continue;
-                    if (c < kMaxRow) cand[c++] = j;
-                    else overflow = true;
+                    if (c < kMaxRow) {
+                        cand[c] = j;
+                        cand_id[c++] = d.id[j];
+                    } else {
+                        overflow = true;
+                    }
                 }
             }
     if (overflow) atomicOr(&d.control->overflow, 1);
-    for (int a = 1; a < c; ++a) {  // insertion sort: rows are short
+    for (int a = 1; a < c; ++a) {  // insertion sort by partner id: rows are short
         const int32_t v = cand[a];
+        const int64_t vid = cand_id[a];
         int b = a - 1;
-        while (b >= 0 && cand[b] > v) {
+        while (b >= 0 && cand_id[b] > vid) {
             cand[b + 1] = cand[b];
+            cand_id[b + 1] = cand_id[b];
             --b;
         }
         cand[b + 1] = v;
+        cand_id[b + 1] = vid;
     }
     const int64_t P = d.total;
-    const int32_t old_count = d.count[cur][i];
+    const int64_t o = d.idx_sorted[t];  // the particle's position before the reorder
+    const int32_t old_count = d.count[cur][o];
     int32_t a = 0;
     for (int e = 0; e < c; ++e) {
-        d.partner[nxt][e * P + i] = cand[e];
+        d.partner[nxt][e * P + t] = cand[e];
         if constexpr (FS::kFriction) {
             Vec3 h{};
-            while (a < old_count && d.partner[cur][a * P + i] < cand[e]) ++a;
-            if (a < old_count && d.partner[cur][a * P + i] == cand[e]) h = d.history[cur][a * P + i];
-            d.history[nxt][e * P + i] = h;
+            while (a < old_count && d.id_old[d.partner[cur][a * P + o]] < cand_id[e]) ++a;
+            if (a < old_count && d.id_old[d.partner[cur][a * P + o]] == cand_id[e])
+                h = d.history[cur][a * P + o];
+            d.history[nxt][e * P + t] = h;
         }
     }
-    d.count[nxt][i] = c;
-    d.ref[i] = x;
+    d.count[nxt][t] = c;
+    d.ref[t] = x;
 }
 
 template <class V>
@@ -228,20 +246,20 @@ __global__ void finish_rebuild(V d) {
     ++k.rebuilds;
 }
 
-/// Forces and torques: one thread per particle, taken in cell order for locality, summing
-/// its own row (particle_forces, the same function the CPU loop calls).
+/// Forces and torques: one thread per particle (the particles are stored in cell order, so a
+/// warp's loads are coalesced), summing its own row (particle_forces, the function the CPU
+/// loop calls; pairs oriented by id).
 template <class FS, class V>
 __global__ void forces(V d) {
     const int64_t t = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
-    if (t >= d.total || d.key_sorted[t] == kNoCell) return;
-    const int64_t i = d.idx_sorted[t];
+    if (t >= d.total) return;
+    const int64_t i = t;  // the arrays are in cell order: neighbours are close in memory
     if (d.state[i] != kActive) return;
     const int64_t slot = i / d.n;
     const SlotStatus& st = d.status[slot];
     if (!st.running) return;
     const int cur = d.control->parity;
-    // slot-major id order: comparing indices compares ids
-    const ParticleView p{d.x, d.v, FS::kFriction ? d.w : nullptr, d.radius, d.mass, d.state, nullptr};
+    const ParticleView p{d.x, d.v, FS::kFriction ? d.w : nullptr, d.radius, d.mass, d.state, d.id};
     const RowView row{d.partner[cur], FS::kFriction ? d.history[cur] : nullptr, i, d.total,
                       d.count[cur][i]};
     const WallHistoryView wall{FS::kFriction ? d.wall + i : nullptr, d.total};
@@ -332,12 +350,13 @@ DeviceEngine<FS>::DeviceEngine(const SimParams& shared, int slots, int64_t check
     m_grid.inv_cell = 1 / cell;
     m_grid.nx = m_grid.ny = static_cast<int>(std::ceil(2 * half / cell)) + 1;
     m_grid.nz = static_cast<int>(std::ceil((shared.grid_top - shared.grid_bottom) / cell)) + 1;
-    const uint64_t cells = uint64_t(m_grid.nx) * m_grid.ny * m_grid.nz;
+    // plus one parking cell per slot for the particles out of the simulation
+    const uint64_t cells = uint64_t(m_grid.nx) * m_grid.ny * m_grid.nz + 1;
     const uint64_t keys = cells * uint64_t(slots);
     if (keys >= kNoCell) throw RunError("the replica pool's cell grid needs more than 2^32 cells");
     m_grid.cells_per_slot = static_cast<uint32_t>(cells);
     m_key_bits = 1;
-    while ((uint64_t(1) << m_key_bits) - 1 <= keys) ++m_key_bits;  // kNoCell's low bits sort last
+    while ((uint64_t(1) << m_key_bits) < keys) ++m_key_bits;
 
     const std::size_t P = static_cast<std::size_t>(m_total);
     m_x.resize(P);
@@ -364,6 +383,17 @@ DeviceEngine<FS>::DeviceEngine(const SimParams& shared, int slots, int64_t check
     m_key_sorted.resize(P);
     m_idx.resize(P);
     m_idx_sorted.resize(P);
+    m_id.resize(P);
+    m_id_old.resize(P);
+    m_scratch_vec.resize(P);
+    m_scratch_real.resize(P);
+    m_scratch_byte.resize(P);
+    {
+        std::vector<int64_t> ids(P);
+        for (std::size_t i = 0; i < P; ++i) ids[i] = static_cast<int64_t>(i % m_n);
+        m_id.upload(ids.data(), P, 0, m_stream);
+        synchronize();
+    }
     m_cell_start.resize(keys);
     m_cell_end.resize(keys);
     HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
@@ -425,6 +455,8 @@ DeviceView DeviceEngine<FS>::view() {
     d.idx_sorted = m_idx_sorted.data();
     d.cell_start = m_cell_start.data();
     d.cell_end = m_cell_end.data();
+    d.id = m_id.data();
+    d.id_old = m_id_old.data();
     d.config = m_config.data();
     d.status = m_status.data();
     d.accum = m_accum.data();
@@ -456,14 +488,41 @@ void DeviceEngine<FS>::patch_status(int slot, std::size_t offset, const T& value
 
 // ---- the rebuild, captured once --------------------------------------------------------------
 
+/// Moves one per-particle field into the sorted order (through a scratch buffer, so the graph's
+/// pointers stay fixed).
+template <class FS>
+template <class T>
+void DeviceEngine<FS>::reorder(T* field, T* scratch) {
+    const std::size_t n = static_cast<std::size_t>(m_total);
+    kernels::gather<<<blocks_for(m_total), kBlock, 0, m_stream>>>(field, scratch, m_idx_sorted.data(),
+                                                                  m_total);
+    HOPPER_CUDA_CHECK(cudaMemcpyAsync(field, scratch, n * sizeof(T), cudaMemcpyDeviceToDevice, m_stream));
+}
+
 template <class FS>
 void DeviceEngine<FS>::launch_rebuild_kernels() {
     const DeviceView d = view();
     const int g = blocks_for(m_total);
+    const std::size_t P = static_cast<std::size_t>(m_total);
     kernels::cell_keys<<<g, kBlock, 0, m_stream>>>(d);
     HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
         m_sort_temp.data(), m_sort_temp_bytes, m_key.data(), m_key_sorted.data(), m_idx.data(),
         m_idx_sorted.data(), static_cast<int>(m_total), 0, m_key_bits, m_stream));
+    // the particles move into cell order (each slot stays in its own range); the old rows stay
+    // where they were and are read through the old positions and old ids
+    HOPPER_CUDA_CHECK(cudaMemcpyAsync(m_id_old.data(), m_id.data(), P * sizeof(int64_t),
+                                      cudaMemcpyDeviceToDevice, m_stream));
+    kernels::gather<<<g, kBlock, 0, m_stream>>>(m_id_old.data(), m_id.data(), m_idx_sorted.data(), m_total);
+    for (DeviceBuffer<Vec3>* f : {&m_x, &m_v, &m_f}) reorder(f->data(), m_scratch_vec.data());
+    reorder(m_radius.data(), m_scratch_real.data());
+    reorder(m_mass.data(), m_scratch_real.data());
+    reorder(m_state.data(), m_scratch_byte.data());
+    reorder(m_exited.data(), m_scratch_byte.data());
+    if constexpr (FS::kFriction) {
+        reorder(m_w.data(), m_scratch_vec.data());
+        reorder(m_t.data(), m_scratch_vec.data());
+        for (int s = 0; s < kWallSlots; ++s) reorder(m_wall.data() + s * P, m_scratch_vec.data());
+    }
     m_cell_start.fill_zero(m_cell_start.size(), 0, m_stream);
     m_cell_end.fill_zero(m_cell_end.size(), 0, m_stream);
     kernels::cell_bounds<<<g, kBlock, 0, m_stream>>>(d);
@@ -634,6 +693,8 @@ std::size_t DeviceEngine<FS>::device_bytes() const {
                     m_idx.bytes() + m_idx_sorted.bytes() + m_cell_start.bytes() +
                     m_cell_end.bytes() + m_sort_temp.bytes() + m_layer_end.bytes();
     for (int k = 0; k < 2; ++k) b += m_partner[k].bytes() + m_count[k].bytes() + m_history[k].bytes();
+    b += m_id.bytes() + m_id_old.bytes() + m_scratch_vec.bytes() + m_scratch_real.bytes() +
+         m_scratch_byte.bytes();
     return b;
 }
 
@@ -689,6 +750,9 @@ void DeviceEngine<FS>::load_slot(int slot, const ParticleStore& p, const Contact
     m_radius.upload(radius.data(), n, base, m_stream);
     m_mass.upload(mass.data(), n, base, m_stream);
     m_state.upload(state.data(), n, base, m_stream);
+    std::vector<int64_t> ids(n);  // uploaded in id order
+    for (int64_t i = 0; i < n; ++i) ids[i] = i;
+    m_id.upload(ids.data(), n, base, m_stream);
     m_exited.upload(exited.data(), n, base, m_stream);
     if constexpr (FS::kFriction) {
         m_w.upload(w.data(), n, base, m_stream);
@@ -723,10 +787,12 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows)
     std::vector<uint8_t> state(n), exited(n);
     std::vector<int32_t> count(n), partner(n * kMaxRow);
     std::vector<Vec3> history(FS::kFriction ? n * kMaxRow : 0);
+    std::vector<int64_t> id_at(n);
     Control k;
     m_control.download(&k, 1, 0, m_stream);
     synchronize();
     const int cur = k.parity;
+    m_id.download(id_at.data(), n, base, m_stream);
     m_x.download(x.data(), n, base, m_stream);
     m_v.download(v.data(), n, base, m_stream);
     m_f.download(f.data(), n, base, m_stream);
@@ -750,27 +816,32 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows)
     p = ParticleStore{};
     p.rotation = rotation;
     rows.clear();
+    // the slot is in cell order: position k holds particle id_at[k]; the store is in id order
+    std::vector<int64_t> at(n);
+    for (int64_t k = 0; k < n; ++k) at[id_at[k]] = k;
     std::vector<int32_t> index_of(n, -1);
     for (int64_t id = 0; id < n; ++id) {
-        if (state[id] != kActive) continue;
+        const int64_t q = at[id];
+        if (state[q] != kActive) continue;
         index_of[id] = static_cast<int32_t>(p.size());
-        p.append(id, x[id], v[id], w[id], radius[id], mass[id], Vec3{});
-        p.force.back() = f[id];
-        p.exited.back() = exited[id];
+        p.append(id, x[q], v[q], w[q], radius[q], mass[q], Vec3{});
+        p.force.back() = f[q];
+        p.exited.back() = exited[q];
         if constexpr (FS::kFriction) {
-            p.torque.back() = t[id];
+            p.torque.back() = t[q];
             for (int s = 0; s < kWallSlots; ++s)
-                p.wall_history[(p.size() - 1) * kWallSlots + s] = wall[s * n + id];
+                p.wall_history[(p.size() - 1) * kWallSlots + s] = wall[s * n + q];
         }
     }
     for (int64_t id = 0; id < n; ++id) {
-        if (state[id] != kActive) continue;
-        for (int e = 0; e < count[id]; ++e) {
-            const int64_t pid = partner[e * n + id] - base;
+        const int64_t q = at[id];
+        if (state[q] != kActive) continue;
+        for (int e = 0; e < count[q]; ++e) {
+            const int64_t pid = id_at[partner[e * n + q] - base];
             if (index_of[pid] < 0) continue;  // partner gone: its history was zero anyway
             rows.partner.push_back(index_of[pid]);
             rows.partner_id.push_back(pid);
-            if constexpr (FS::kFriction) rows.history.push_back(history[e * n + id]);
+            if constexpr (FS::kFriction) rows.history.push_back(history[e * n + q]);
         }
         rows.row_start.push_back(static_cast<int64_t>(rows.partner.size()));
     }
@@ -829,6 +900,9 @@ void DeviceEngine<FS>::start_replica(int slot, const PourPlan& plan) {
     m_radius.upload(p.radius.data(), n, base, m_stream);
     m_mass.upload(p.mass.data(), n, base, m_stream);
     m_state.upload(state.data(), n, base, m_stream);
+    std::vector<int64_t> ids(n);  // uploaded in id order
+    for (int64_t i = 0; i < n; ++i) ids[i] = i;
+    m_id.upload(ids.data(), n, base, m_stream);
     m_exited.upload(exited.data(), n, base, m_stream);
     if constexpr (FS::kFriction) {
         m_w.upload(p.omega.data(), n, base, m_stream);

@@ -18,8 +18,9 @@ struct DeviceView;  ///< the kernels' plain-pointer view of an engine (device_en
 
 /// Particles of R replica slots on one GPU, advanced together with the shared physics headers
 /// (design.md "Replica pool"). Slot s holds the particles of one replica at indices
-/// [s * capacity, (s + 1) * capacity) in id order; cell keys carry the slot, so neighbour
-/// search never crosses replicas, and each slot has its own funnel, stage rules and stage
+/// [s * capacity, (s + 1) * capacity); each rebuild sorts them by cell within that range (an id
+/// array says who is where); cell keys carry the slot, so neighbour search never crosses
+/// replicas, and each slot has its own funnel, stage rules and stage
 /// state. The steps between host interactions are captured once as a CUDA graph; the
 /// neighbour rebuild sits in it as a conditional node decided on the device (largest
 /// displacement against skin/2), so nothing in the step loop waits for the host.
@@ -71,6 +72,8 @@ public:
 private:
     DeviceView view();
     void launch_rebuild_kernels();
+    template <class T>
+    void reorder(T* field, T* scratch);
     void abandon_capture(const std::exception& e);
     void capture_rebuild();
     cudaGraphExec_t chunk_graph(int64_t steps, bool checks);
@@ -98,6 +101,10 @@ private:
     DeviceBuffer<Vec3> m_history[2];
     DeviceBuffer<uint32_t> m_key, m_key_sorted;
     DeviceBuffer<int32_t> m_idx, m_idx_sorted, m_cell_start, m_cell_end;
+    DeviceBuffer<int64_t> m_id, m_id_old;  ///< slot-local id at each position
+    DeviceBuffer<Vec3> m_scratch_vec;      ///< for moving fields into cell order
+    DeviceBuffer<Real> m_scratch_real;
+    DeviceBuffer<uint8_t> m_scratch_byte;
     DeviceBuffer<unsigned char> m_sort_temp;
     std::size_t m_sort_temp_bytes = 0;
     int m_key_bits = 32;
