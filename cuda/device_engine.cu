@@ -9,11 +9,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <type_traits>
 
 #include "core/error.hpp"
 #include "model/features.hpp"
 #include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
+#include "cuda/warp_lanes.hpp"
 
 namespace hopper::cuda {
 
@@ -23,6 +25,20 @@ constexpr uint32_t kNoCell = 0xffffffffu;
 constexpr int64_t kMaxChunk = 250;  ///< steps captured in one graph at most
 
 int blocks_for(int64_t n) { return static_cast<int>((n + kBlock - 1) / kBlock); }
+
+/// Lanes per particle in the force kernel: a small pool has too few particles to hide the
+/// latency of its loads, so it spreads each row over several lanes; a large one is bound by
+/// bytes and takes one lane per particle. HOPPER_CUDA_LANES (1, 4 or 8) overrides (benchmarks).
+int lanes_per_particle(int64_t particles) {
+    if (const char* env = std::getenv("HOPPER_CUDA_LANES")) {
+        const std::string v = env;
+        if (v == "1" || v == "4" || v == "8") return std::stoi(v);
+        throw RunError("HOPPER_CUDA_LANES must be 1, 4 or 8, not '" + v + "'");
+    }
+    if (particles <= 40000) return 8;
+    if (particles <= 160000) return 4;
+    return 1;
+}
 }  // namespace
 
 /// Plain pointers and sizes for the kernels (passed by value).
@@ -55,13 +71,40 @@ __device__ inline Real warp_max(Real v) {
     return v;
 }
 
+/// The end of a step, run by one block after every block's exits and displacements are in:
+/// per-slot step counters and exits, then the rebuild decision for the whole pool (read and
+/// reset with atomics, which see every block's updates).
+template <class V>
+__device__ void end_step(V& d, cudaGraphConditionalHandle handle, int use_handle) {
+    for (int s = threadIdx.x; s < d.slots; s += blockDim.x) {
+        SlotStatus& st = d.status[s];
+        const unsigned long long e = atomicExch(&d.accum[s].exits_step, 0ull);
+        if (st.running) {
+            StepCounters& c = st.stage.counters;
+            ++c.step;
+            if (e > 0) {
+                c.exits += static_cast<int64_t>(e);
+                c.last_exit_step = c.step;
+            }
+        }
+    }
+    if (threadIdx.x == 0) {
+        Control& k = *d.control;
+        const Real disp2 = bits_double(atomicExch(&k.max_disp2_bits, 0ull));
+        const int rebuild = k.force_rebuild || disp2 > d.half_skin2;
+        k.rebuild = rebuild;
+        k.blocks_done = 0;
+        if (use_handle) cudaGraphSetConditional(handle, rebuild ? 1u : 0u);
+    }
+}
+
 /// First half kick and drift; pending particles whose batch has entered become active; exits
 /// below the orifice are counted per slot; the largest displacement since the last rebuild
-/// is reduced for the rebuild decision. With kAfterStep the previous step's second half kick
+/// is reduced for the rebuild decision, which the last block takes (end_step). With kAfterStep the previous step's second half kick
 /// comes first, fused (the same operations in the same order as the kick kernel, so the bits
 /// are those of two launches).
 template <class FS, bool kAfterStep, class V>
-__global__ void kick_drift(V d) {
+__global__ void kick_drift(V d, cudaGraphConditionalHandle handle, int use_handle) {
     const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     Real disp2 = 0;
     if (i < d.total) {
@@ -106,32 +149,13 @@ __global__ void kick_drift(V d) {
     disp2 = warp_max(disp2);
     if ((threadIdx.x & 31) == 0 && disp2 > 0)
         atomicMax(&d.control->max_disp2_bits, double_bits(disp2));
-}
-
-/// Per-slot step counters and exits; thread 0 decides the rebuild for the whole pool.
-template <class V>
-__global__ void step_end(V d, cudaGraphConditionalHandle handle, int use_handle) {
-    const int s = blockIdx.x * blockDim.x + threadIdx.x;
-    if (s < d.slots) {
-        SlotStatus& st = d.status[s];
-        const unsigned long long e = d.accum[s].exits_step;
-        if (st.running) {
-            StepCounters& c = st.stage.counters;
-            ++c.step;
-            if (e > 0) {
-                c.exits += static_cast<int64_t>(e);
-                c.last_exit_step = c.step;
-            }
-        }
-        d.accum[s].exits_step = 0;
-    }
-    if (s == 0) {
-        Control& k = *d.control;
-        const int rebuild = k.force_rebuild || bits_double(k.max_disp2_bits) > d.half_skin2;
-        k.rebuild = rebuild;
-        k.max_disp2_bits = 0;
-        if (use_handle) cudaGraphSetConditional(handle, rebuild ? 1u : 0u);
-    }
+    // the last block to get here ends the step (one kernel node less per step)
+    __shared__ bool last;
+    __threadfence();
+    __syncthreads();
+    if (threadIdx.x == 0) last = atomicAdd(&d.control->blocks_done, 1u) == gridDim.x - 1;
+    __syncthreads();
+    if (last) end_step(d, handle, use_handle);
 }
 
 template <class V>
@@ -246,14 +270,24 @@ __global__ void finish_rebuild(V d) {
     ++k.rebuilds;
 }
 
-/// Forces and torques: one thread per particle (the particles are stored in cell order, so a
-/// warp's loads are coalesced), summing its own row (particle_forces, the function the CPU
-/// loop calls; pairs oriented by id).
-template <class FS, class V>
+template <int G>
+using Lanes = std::conditional_t<G == 1, SingleLane, WarpLanes<G>>;
+
+template <int G>
+__device__ Lanes<G> lanes_of_thread(unsigned thread) {
+    if constexpr (G == 1) return SingleLane{};
+    else return WarpLanes<G>::of_thread(thread);
+}
+
+/// Forces and torques: G lanes per particle share its row (the particles are stored in cell
+/// order, so a warp's loads are close together), summed by particle_forces, the function the
+/// CPU loop calls, in the CPU's order (pairs oriented by id). Many lanes hide the latency of a
+/// small scene; one lane per particle moves the fewest bytes in a full pool.
+template <class FS, int G, class V>
 __global__ void forces(V d) {
-    const int64_t t = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
-    if (t >= d.total) return;
-    const int64_t i = t;  // the arrays are in cell order: neighbours are close in memory
+    // G lanes per particle; the arrays are in cell order, so neighbours are close in memory
+    const int64_t i = (blockIdx.x * int64_t(blockDim.x) + threadIdx.x) / G;
+    if (i >= d.total) return;
     if (d.state[i] != kActive) return;
     const int64_t slot = i / d.n;
     const SlotStatus& st = d.status[slot];
@@ -263,8 +297,10 @@ __global__ void forces(V d) {
     const RowView row{d.partner[cur], FS::kFriction ? d.history[cur] : nullptr, i, d.total,
                       d.count[cur][i]};
     const WallHistoryView wall{FS::kFriction ? d.wall + i : nullptr, d.total};
+    const Lanes<G> lanes = lanes_of_thread<G>(threadIdx.x);
     const ForceTorque ft = particle_forces<FS>(d.fp, d.config[slot].funnel,
-                                               st.stage.baffle_closed, p, i, row, wall);
+                                               st.stage.baffle_closed, p, i, row, wall, lanes);
+    if (lanes.rank() != 0) return;
     d.f[i] = ft.force;
     if constexpr (FS::kFriction) d.t[i] = ft.torque;
 }
@@ -341,6 +377,7 @@ DeviceEngine<FS>::DeviceEngine(const SimParams& shared, int slots, int64_t check
         throw RunError("the replica pool holds more than 2^31 particles; use fewer slots");
     const char* graphs = std::getenv("HOPPER_CUDA_GRAPHS");
     m_use_graphs = !(graphs && std::string(graphs) == "0");
+    m_lanes = lanes_per_particle(m_total);
     HOPPER_CUDA_CHECK(cudaStreamCreateWithFlags(&m_stream, cudaStreamNonBlocking));
 
     // one cell grid per slot over the funnel; cells no smaller than the neighbour cutoff
@@ -573,6 +610,16 @@ void DeviceEngine<FS>::launch_check_kernels() {
     kernels::stage_check<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d);
 }
 
+template <class FS>
+void DeviceEngine<FS>::launch_forces(const DeviceView& d) {
+    const int g = blocks_for(m_total * m_lanes);
+    switch (m_lanes) {
+        case 1: kernels::forces<FS, 1><<<g, kBlock, 0, m_stream>>>(d); break;
+        case 4: kernels::forces<FS, 4><<<g, kBlock, 0, m_stream>>>(d); break;
+        default: kernels::forces<FS, 8><<<g, kBlock, 0, m_stream>>>(d); break;
+    }
+}
+
 /// One graph: `steps` steps, each with its rebuild as a conditional node, then (with
 /// `checks`) the check kernels. Cached by length.
 template <class FS>
@@ -590,12 +637,11 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
                                                         cudaStreamCaptureModeThreadLocal));
         for (int64_t s = 0; s < steps; ++s) {
             // the second half kick of step s-1 is fused into the first of step s
-            if (s == 0) kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d);
-            else kernels::kick_drift<FS, true><<<g, kBlock, 0, m_stream>>>(d);
             cudaGraphConditionalHandle handle;
             HOPPER_CUDA_CHECK(cudaGraphConditionalHandleCreate(&handle, graph, 0, cudaGraphCondAssignDefault));
-            kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, handle, 1);
-            // the rebuild, run only when step_end set the condition
+            if (s == 0) kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d, handle, 1);
+            else kernels::kick_drift<FS, true><<<g, kBlock, 0, m_stream>>>(d, handle, 1);
+            // the rebuild, run only when the step's end set the condition
             cudaStreamCaptureStatus status;
             const cudaGraphNode_t* deps = nullptr;
             std::size_t ndeps = 0;
@@ -613,7 +659,7 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
                                                          nullptr, 0, m_rebuild_graph));
             HOPPER_CUDA_CHECK(cudaStreamUpdateCaptureDependencies(m_stream, &cond, nullptr, 1,
                                                                   cudaStreamSetCaptureDependencies));
-            kernels::forces<FS><<<g, kBlock, 0, m_stream>>>(d);
+            launch_forces(d);
         }
         kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
         if (checks) launch_check_kernels();
@@ -637,15 +683,13 @@ void DeviceEngine<FS>::run_direct(int64_t steps, bool checks) {
     const DeviceView d = view();
     const int g = blocks_for(m_total);
     for (int64_t s = 0; s < steps; ++s) {
-        kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d);
-        HOPPER_CUDA_LAUNCHED();
-        kernels::step_end<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
+        kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
         HOPPER_CUDA_LAUNCHED();
         Control k;
         m_control.download(&k, 1, 0, m_stream);
         synchronize();
         if (k.rebuild) rebuild_now();
-        kernels::forces<FS><<<g, kBlock, 0, m_stream>>>(d);
+        launch_forces(d);
         HOPPER_CUDA_LAUNCHED();
         kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
         HOPPER_CUDA_LAUNCHED();

@@ -72,6 +72,7 @@ public:
 private:
     DeviceView view();
     void launch_rebuild_kernels();
+    void launch_forces(const DeviceView& d);
     template <class T>
     void reorder(T* field, T* scratch);
     void abandon_capture(const std::exception& e);
@@ -92,6 +93,7 @@ private:
     int64_t m_check_every;
     CellGridSpec m_grid;
     bool m_use_graphs = true;
+    int m_lanes = 1;  ///< lanes per particle in the force kernel
     cudaStream_t m_stream = nullptr;
 
     DeviceBuffer<Vec3> m_x, m_v, m_w, m_f, m_t, m_ref, m_wall;

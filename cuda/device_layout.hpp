@@ -75,6 +75,7 @@ struct Control {
     int parity;                         ///< which of the two row buffers is current
     int overflow;                       ///< a row ran out of room
     long long rebuilds;
+    unsigned blocks_done;               ///< blocks of the kick-drift kernel done this step
 };
 
 /// The bit pattern of a double and back (host and device).

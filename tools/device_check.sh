@@ -4,29 +4,57 @@
 #   build (CUDA on, GPU tests required) -> backend tests -> a 200-replica ensemble of the
 #   tiny hopper -> the benchmark tables -> compute-sanitizer memcheck and racecheck on the
 #   short backend tests. Each step runs even if an earlier one failed; the summary is last.
+# With BASELINE=file.tar (a `git archive` of an earlier commit) the step "baseline" builds that
+# version beside this one and benchmarks it in the same run, for a side-by-side comparison;
+# LANES="1 4 8" repeats the benchmark with each forced lane count of the force kernel.
 set -uo pipefail
 OUT=${OUT:-device-out}
+LOG=$(mktemp -d)  # every log; packed into $OUT/logs.tar.gz at the end (few files come back)
 mkdir -p "$OUT"
 STEPS=${STEPS:-build tests ensemble bench sanitizer}
+BASELINE=${BASELINE:-}
+LANES=${LANES:-}
 summary=()
 step() {  # name, time limit [s], command...
     local name=$1 limit=$2; shift 2
     [[ " $STEPS " == *" $name "* ]] || return 0
     local t0=$SECONDS
-    timeout "$limit" "$@" > "$OUT/$name.log" 2>&1
+    timeout "$limit" "$@" > "$LOG/$name.log" 2>&1
     local rc=$?
     summary+=("$name: rc=$rc, $((SECONDS - t0)) s")
-    tail -n 25 "$OUT/$name.log"
+    tail -n 25 "$LOG/$name.log"
 }
 card=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader); echo "$card"
-step build 300 bash -c 'cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON \
-    -DDEM_SKIP_GPU_TESTS=OFF -DDEM_ENABLE_MPI=OFF && cmake --build build-gpu -j 16'
+configure() {  # source dir, build dir
+    cmake -S "$1" -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON \
+        -DDEM_SKIP_GPU_TESTS=OFF -DDEM_ENABLE_MPI=OFF
+}
+if [[ -n "$BASELINE" && " $STEPS " == *" baseline "* ]]; then  # built alongside, 6 cores
+    rm -rf /tmp/baseline-src && mkdir -p /tmp/baseline-src && tar -xf "$BASELINE" -C /tmp/baseline-src
+    (configure /tmp/baseline-src /tmp/baseline-build && cmake --build /tmp/baseline-build -j 6 --target hopper) \
+        > "$LOG/baseline-build.log" 2>&1 &
+    baseline_pid=$!
+fi
+export -f configure
+step build 400 bash -c 'configure . build-gpu && cmake --build build-gpu -j 12'
 step tests 150 bash -c 'OMP_NUM_THREADS=4 build-gpu/tests/backend_tests'
 step ensemble 120 bash -c 'build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda --replicas 200 \
     --out "$OUT/ensemble_cuda.h5" --overwrite --quiet'
-step bench 240 bash -c 'build-gpu/hopper bench --backend cuda --scene input/flat_D3.yaml \
-    --pile /tmp/flat_D3.pile.h5 --replicas 1 8 64 256 1024 --warmup 1000 --steps 2000'
-step sanitizer 150 bash -c 'export HOPPER_TEST_STEPS=2000; for tool in memcheck racecheck; do
-    compute-sanitizer --tool $tool --error-exitcode 9 build-gpu/tests/backend_tests \
-      --gtest_filter="*ShortRun*/cuda:*Stored*/cuda" | tail -n 12 || exit 1; done'
+bench_args="--backend cuda --scene input/flat_D3.yaml --pile /tmp/flat_D3.pile.h5 --warmup 1000 --steps 2000"
+export bench_args
+step bench 240 bash -c 'build-gpu/hopper bench $bench_args --replicas 1 8 64 256 1024'
+for lanes in $LANES; do
+    step "bench-lanes$lanes" 240 bash -c "HOPPER_CUDA_LANES=$lanes build-gpu/hopper bench \$bench_args --replicas 1 8 64 1024"
+done
+if [[ -n "${baseline_pid:-}" ]]; then
+    wait "$baseline_pid"; echo "baseline build rc=$?"
+    step baseline 240 bash -c '/tmp/baseline-build/hopper bench $bench_args --replicas 1 8 64 1024'
+fi
+# racecheck is slow (it instruments every shared-memory access, CUB's sort included): fewer steps
+step sanitizer 300 bash -c 'set -o pipefail
+    HOPPER_TEST_STEPS=2000 compute-sanitizer --tool memcheck --error-exitcode 9 build-gpu/tests/backend_tests \
+      --gtest_filter="*ShortRun*/cuda:*Stored*/cuda" | tail -n 12 || exit 1
+    HOPPER_TEST_STEPS=200 compute-sanitizer --tool racecheck --error-exitcode 9 build-gpu/tests/backend_tests \
+      --gtest_filter="*ShortRun*/cuda" | tail -n 12'
 { echo "card: $card"; printf "%s\n" "${summary[@]}"; } | tee "$OUT/summary.txt"
+tar -czf "$OUT/logs.tar.gz" -C "$LOG" .

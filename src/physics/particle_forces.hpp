@@ -53,87 +53,147 @@ struct ForceTorque {
     Vec3 torque;
 };
 
-/// Adds one particle-wall contact. Walls are spheres of infinite radius and mass (physics.md 5):
+/// One contact's share of a particle's force and torque; nothing to add unless `touching`.
+struct Contribution {
+    Vec3 force{};
+    Vec3 torque{};
+    bool touching = false;
+};
+
+/// The lanes that evaluate one particle's contacts together. The CPU uses a single lane; the
+/// GPU kernel passes a group of G lanes of one warp (cuda/warp_lanes.hpp) whose `from` reads
+/// another lane's contribution.
+struct SingleLane {
+    HOPPER_HD int size() const { return 1; }
+    HOPPER_HD int rank() const { return 0; }
+    HOPPER_HD Contribution from(const Contribution& mine, int) const { return mine; }
+};
+
+template <bool kFriction>
+HOPPER_HD inline void add(ForceTorque& out, const Contribution& c) {
+    if (!c.touching) return;
+    out.force += c.force;
+    if constexpr (kFriction) out.torque += c.torque;
+}
+
+/// One particle-wall contact. Walls are spheres of infinite radius and mass (physics.md 5):
 /// R* = R, m* = m, the wall at rest; `history` is the particle's own slot for this wall and is
 /// zeroed when the contact is open.
 template <bool kFriction>
-HOPPER_HD inline void add_wall_contact(const PairMaterial& mat, const WallContact& c, Real radius,
-                                       Real mass, Vec3 velocity, Vec3 omega, Vec3* history,
-                                       Real dt, ForceTorque& out) {
+HOPPER_HD inline Contribution wall_contribution(const PairMaterial& mat, const WallContact& c,
+                                                Real radius, Real mass, Vec3 velocity,
+                                                Vec3 omega, Vec3* history, Real dt) {
+    Contribution out;
     if (!c.touching) {
         if constexpr (kFriction) *history = Vec3{};
-        return;
+        return out;
     }
     const Real dn = radius - c.distance;
     const Real arm = radius - dn / 2;
     const Vec3 arm_omega = kFriction ? arm * omega : Vec3{};
     const ContactForce cf =
         hertz_mindlin<kFriction>(mat, radius, mass, c.normal, dn, velocity, arm_omega, history, dt);
-    out.force += cf.normal * c.normal + cf.tangential;
-    if constexpr (kFriction) out.torque += contact_torque(arm, c.normal, cf.tangential);
+    out.force = cf.normal * c.normal + cf.tangential;
+    if constexpr (kFriction) out.torque = contact_torque(arm, c.normal, cf.tangential);
+    out.touching = true;
+    return out;
+}
+
+/// Entry e of particle i's row: the pair in canonical orientation (lower id = body a), so the
+/// two rows that hold a pair compute bit-identical forces and histories (design.md
+/// "Deterministic"); the force and torque returned are those on i. The history of an open
+/// contact (partner gone or separated) is reset.
+template <class FS>
+HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const ParticleView& p,
+                                               int64_t i, const RowView& row, int32_t e) {
+    constexpr bool kF = FS::kFriction;
+    const Vec3* x = p.x;
+    const Real* r = p.radius;
+    const Real* m = p.mass;
+    const int64_t k = row.begin + e * row.stride;
+    const int64_t j = row.partner[k];
+    Vec3* hist = kF ? &row.history[k] : nullptr;
+    Contribution out;
+    if (!p.active[j]) {
+        if constexpr (kF) *hist = Vec3{};
+        return out;
+    }
+    const bool i_is_a = p.first_of_pair(i, j);
+    const int64_t a = i_is_a ? i : j, b = i_is_a ? j : i;
+    const Vec3 d = x[a] - x[b];
+    const Real sum_r = r[a] + r[b];
+    const Real dist2 = norm2(d);
+    if (dist2 >= sum_r * sum_r) {
+        if constexpr (kF) *hist = Vec3{};  // separated: history resets
+        return out;
+    }
+    const Real dist = sqrt(dist2);
+    const Vec3 nrm = (1 / dist) * d;
+    const Real dn = sum_r - dist;
+    const Real ca = r[a] - dn / 2, cb = r[b] - dn / 2;
+    const Real r_star = r[a] * r[b] / sum_r;
+    const Real m_star = m[a] * m[b] / (m[a] + m[b]);
+    const Vec3 arm_omega = kF ? ca * p.omega[a] + cb * p.omega[b] : Vec3{};
+    const ContactForce cf = hertz_mindlin<kF>(prm.particle_particle, r_star, m_star, nrm, dn,
+                                              p.v[a] - p.v[b], arm_omega, hist, prm.dt);
+    const Vec3 f_on_a = cf.normal * nrm + cf.tangential;
+    out.force = i_is_a ? f_on_a : -f_on_a;  // x - y and x + (-y) round alike
+    if constexpr (kF) out.torque = contact_torque(i_is_a ? ca : cb, nrm, cf.tangential);
+    out.touching = true;
+    return out;
+}
+
+/// The walls a particle may touch, in the order their forces are summed.
+enum WallTerm : int { kTermCylinder, kTermBottom, kTermBaffle, kWallTerms };
+
+/// Wall term s of particle i: the cylinder; the bottom face or, off the face on the orifice
+/// side, the rim edge (one surface, one history slot); the baffle while it is closed.
+template <class FS>
+HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeometry& g,
+                                        bool baffle_closed, const ParticleView& p, int64_t i,
+                                        const WallHistoryView& wall, int s) {
+    constexpr bool kF = FS::kFriction;
+    const Vec3 xi = p.x[i], vi = p.v[i];
+    const Vec3 wi = kF ? p.omega[i] : Vec3{};
+    const Real ri = p.radius[i], mi = p.mass[i];
+    const PairMaterial& pw = prm.particle_wall;
+    if (s == kTermCylinder)
+        return wall_contribution<kF>(pw, cylinder_contact(g, xi, ri), ri, mi, vi, wi,
+                                     wall.slot(kWallCylinder), prm.dt);
+    if (s == kTermBottom) {
+        WallContact bottom = FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri);
+        if (!bottom.touching) bottom = rim_contact(g, xi, ri);
+        return wall_contribution<kF>(pw, bottom, ri, mi, vi, wi, wall.slot(kWallBottom), prm.dt);
+    }
+    if (!baffle_closed) return Contribution{};
+    return wall_contribution<kF>(pw, baffle_contact(g, xi, ri), ri, mi, vi, wi,
+                                 wall.slot(kWallBaffle), prm.dt);
 }
 
 /// Total force and torque on active particle i: gravity, then its contacts in partner-id
-/// order, then the cylinder, the bottom face or rim, and the baffle while it is closed. Each
-/// pair is evaluated in canonical orientation (lower id = body a), so the two rows that hold a
-/// pair compute bit-identical forces and histories (design.md "Deterministic"). Histories of
-/// open contacts are reset here. The CPU loop and the CUDA kernel both call this.
-template <class FS>
+/// order, then the wall terms in WallTerm order. Histories of open contacts are reset here.
+/// The lanes share the evaluations (lane l takes entries l, l + G, ...) but the sum is taken
+/// in this fixed order whatever G is, so one lane (the CPU loop) and a warp group (the CUDA
+/// kernel) give the same bits; the result is complete on lane 0.
+template <class FS, class Lanes = SingleLane>
 HOPPER_HD inline ForceTorque particle_forces(const ForceParams& prm, const FunnelGeometry& g,
                                              bool baffle_closed, const ParticleView& p,
                                              int64_t i, const RowView& row,
-                                             const WallHistoryView& wall) {
+                                             const WallHistoryView& wall,
+                                             const Lanes& lanes = Lanes{}) {
     constexpr bool kF = FS::kFriction;
-    const Vec3* x = p.x;
-    const Vec3* v = p.v;
-    const Vec3* w = p.omega;
-    const Real* r = p.radius;
-    const Real* m = p.mass;
-    ForceTorque out{m[i] * prm.gravity, Vec3{}};
-    for (int32_t e = 0; e < row.count; ++e) {
-        const int64_t k = row.begin + e * row.stride;
-        const int64_t j = row.partner[k];
-        Vec3* hist = kF ? &row.history[k] : nullptr;
-        if (!p.active[j]) {
-            if constexpr (kF) *hist = Vec3{};
-            continue;
-        }
-        const bool i_is_a = p.first_of_pair(i, j);
-        const int64_t a = i_is_a ? i : j, b = i_is_a ? j : i;
-        const Vec3 d = x[a] - x[b];
-        const Real sum_r = r[a] + r[b];
-        const Real dist2 = norm2(d);
-        if (dist2 >= sum_r * sum_r) {
-            if constexpr (kF) *hist = Vec3{};  // separated: history resets
-            continue;
-        }
-        const Real dist = sqrt(dist2);
-        const Vec3 nrm = (1 / dist) * d;
-        const Real dn = sum_r - dist;
-        const Real ca = r[a] - dn / 2, cb = r[b] - dn / 2;
-        const Real r_star = r[a] * r[b] / sum_r;
-        const Real m_star = m[a] * m[b] / (m[a] + m[b]);
-        const Vec3 arm_omega = kF ? ca * w[a] + cb * w[b] : Vec3{};
-        const ContactForce cf = hertz_mindlin<kF>(prm.particle_particle, r_star, m_star, nrm, dn,
-                                                  v[a] - v[b], arm_omega, hist, prm.dt);
-        const Vec3 f_on_a = cf.normal * nrm + cf.tangential;
-        if (i_is_a) out.force += f_on_a;
-        else out.force -= f_on_a;
-        if constexpr (kF) out.torque += contact_torque(i_is_a ? ca : cb, nrm, cf.tangential);
+    const int G = lanes.size(), lane = lanes.rank();
+    ForceTorque out{p.mass[i] * prm.gravity, Vec3{}};
+    for (int32_t e0 = 0; e0 < row.count; e0 += G) {
+        const int32_t e = e0 + lane;
+        const Contribution mine = e < row.count ? row_contribution<FS>(prm, p, i, row, e) : Contribution{};
+        for (int k = 0; k < G && e0 + k < row.count; ++k) add<kF>(out, lanes.from(mine, k));
     }
-    const Vec3 xi = x[i], vi = v[i];
-    const Vec3 wi = kF ? w[i] : Vec3{};
-    const Real ri = r[i], mi = m[i];
-    const PairMaterial& pw = prm.particle_wall;
-    add_wall_contact<kF>(pw, cylinder_contact(g, xi, ri), ri, mi, vi, wi, wall.slot(kWallCylinder),
-                         prm.dt, out);
-    // bottom face or, off the face on the orifice side, the rim edge (one surface, one slot)
-    WallContact bottom = FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri);
-    if (!bottom.touching) bottom = rim_contact(g, xi, ri);
-    add_wall_contact<kF>(pw, bottom, ri, mi, vi, wi, wall.slot(kWallBottom), prm.dt, out);
-    if (baffle_closed)
-        add_wall_contact<kF>(pw, baffle_contact(g, xi, ri), ri, mi, vi, wi,
-                             wall.slot(kWallBaffle), prm.dt, out);
+    for (int s0 = 0; s0 < kWallTerms; s0 += G) {
+        const int s = s0 + lane;
+        const Contribution mine = s < kWallTerms ? wall_term<FS>(prm, g, baffle_closed, p, i, wall, s) : Contribution{};
+        for (int k = 0; k < G && s0 + k < kWallTerms; ++k) add<kF>(out, lanes.from(mine, k));
+    }
     return out;
 }
 
