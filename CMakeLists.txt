@@ -130,7 +130,7 @@ target_link_libraries(hopper_core PUBLIC OpenMP::OpenMP_CXX yaml-cpp fmt::fmt CL
 if(HOPPER_WITH_CUDA)
   # The CUDA backend: its own object library, linked into hopper_core.
   add_library(hopper_cuda OBJECT cuda/device_engine.cu cuda/cuda_backend.cu
-                                 cuda/cuda_replica_pool.cu)
+                                 cuda/cuda_replica_pool.cu cuda/decomposed_cuda_backend.cu)
   target_include_directories(hopper_cuda PRIVATE src ${PROJECT_SOURCE_DIR})
   target_compile_definitions(hopper_cuda PRIVATE HOPPER_WITH_CUDA)
   set_target_properties(hopper_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)

@@ -66,6 +66,8 @@ std::unique_ptr<Backend> make_cuda_backend(const Features& features, const SimPa
     });
 }
 
+void cuda_runtime_set_device(int device) { HOPPER_CUDA_CHECK(cudaSetDevice(device)); }
+
 int cuda_runtime_device_count() {
     int n = 0;
     if (cudaGetDeviceCount(&n) != cudaSuccess) {

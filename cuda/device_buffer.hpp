@@ -66,4 +66,30 @@ private:
     std::size_t m_size = 0;
 };
 
+/// Page-locked host memory for staging device data (cudaMallocHost), `size` elements.
+template <class T>
+class PinnedBuffer {
+public:
+    PinnedBuffer() = default;
+    ~PinnedBuffer() {
+        if (m_data) cudaFreeHost(m_data);
+    }
+    PinnedBuffer(const PinnedBuffer&) = delete;
+    PinnedBuffer& operator=(const PinnedBuffer&) = delete;
+
+    /// At least n elements (contents are lost when it grows).
+    void reserve(std::size_t n) {
+        if (n <= m_size) return;
+        if (m_data) cudaFreeHost(m_data);
+        m_data = nullptr;
+        HOPPER_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&m_data), n * sizeof(T)));
+        m_size = n;
+    }
+    T* data() { return m_data; }
+
+private:
+    T* m_data = nullptr;
+    std::size_t m_size = 0;
+};
+
 }  // namespace hopper::cuda

@@ -79,6 +79,7 @@ __device__ void end_step(V& d, cudaGraphConditionalHandle handle, int use_handle
     for (int s = threadIdx.x; s < d.slots; s += blockDim.x) {
         SlotStatus& st = d.status[s];
         const unsigned long long e = atomicExch(&d.accum[s].exits_step, 0ull);
+        if (e > 0) atomicAdd(&d.control->exits_total, e);
         if (st.running) {
             StepCounters& c = st.stage.counters;
             ++c.step;
@@ -90,7 +91,9 @@ __device__ void end_step(V& d, cudaGraphConditionalHandle handle, int use_handle
     }
     if (threadIdx.x == 0) {
         Control& k = *d.control;
-        const Real disp2 = bits_double(atomicExch(&k.max_disp2_bits, 0ull));
+        const unsigned long long bits = atomicExch(&k.max_disp2_bits, 0ull);
+        k.last_disp2_bits = bits;
+        const Real disp2 = bits_double(bits);
         const int rebuild = k.force_rebuild || disp2 > d.half_skin2;
         k.rebuild = rebuild;
         k.blocks_done = 0;
@@ -166,7 +169,7 @@ __global__ void cell_keys(V d) {
     // particles out of the simulation park in the slot's last cell: every slot keeps its own
     // index range through the sort
     uint32_t cell = d.grid.cells_per_slot - 1;
-    if (d.state[i] == kActive && d.status[slot].running) {
+    if ((d.state[i] == kActive || d.state[i] == kGhost) && d.status[slot].running) {
         const Vec3 x = d.x[i];
         cell = d.grid.cell(d.grid.cx(x.x), d.grid.cy(x.y), d.grid.cz(x.z));
     }
@@ -260,6 +263,28 @@ __global__ void build_rows(V d) {
     }
     d.count[nxt][t] = c;
     d.ref[t] = x;
+}
+
+/// Decomposition: the listed particles' refresh for another rank (present = state kActive).
+template <class V>
+__global__ void pack_ghosts(V d, const int32_t* idx, int64_t count, GhostUpdate* out) {
+    const int64_t k = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (k >= count) return;
+    const int32_t i = idx[k];
+    out[k] = {d.x[i], d.v[i], d.w ? d.w[i] : Vec3{}, static_cast<uint8_t>(d.state[i] == kActive)};
+}
+
+/// Decomposition: another rank's refresh written into its ghosts here.
+template <class V>
+__global__ void unpack_ghosts(V d, const int32_t* idx, int64_t count, const GhostUpdate* in) {
+    const int64_t k = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (k >= count) return;
+    const int32_t i = idx[k];
+    const GhostUpdate u = in[k];
+    d.x[i] = u.x;
+    d.v[i] = u.v;
+    if (d.w) d.w[i] = u.w;
+    d.state[i] = u.active ? kGhost : kOut;
 }
 
 template <class V>
@@ -742,11 +767,49 @@ std::size_t DeviceEngine<FS>::device_bytes() const {
     return b;
 }
 
+// ---- decomposition ----------------------------------------------------------------------------
+
+template <class FS>
+FirstHalfStep DeviceEngine<FS>::first_half_step() {
+    const DeviceView d = view();
+    Control before;
+    m_control.download(&before, 1, 0, m_stream);
+    kernels::kick_drift<FS, false><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
+    HOPPER_CUDA_LAUNCHED();
+    Control after;
+    m_control.download(&after, 1, 0, m_stream);
+    synchronize();
+    return {static_cast<int64_t>(after.exits_total - before.exits_total), bits_double(after.last_disp2_bits)};
+}
+
+template <class FS>
+void DeviceEngine<FS>::second_half_step() {
+    const DeviceView d = view();
+    launch_forces(d);
+    kernels::kick<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d);
+    HOPPER_CUDA_LAUNCHED();
+}
+
+template <class FS>
+void DeviceEngine<FS>::pack_ghosts(const int32_t* idx, int64_t count, GhostUpdate* out) {
+    if (count == 0) return;
+    kernels::pack_ghosts<<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, out);
+    HOPPER_CUDA_LAUNCHED();
+}
+
+template <class FS>
+void DeviceEngine<FS>::unpack_ghosts(const int32_t* idx, int64_t count, const GhostUpdate* in) {
+    if (count == 0) return;
+    kernels::unpack_ghosts<<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, in);
+    HOPPER_CUDA_LAUNCHED();
+}
+
 // ---- host-driven slots -------------------------------------------------------------------------
 
 template <class FS>
 void DeviceEngine<FS>::load_slot(int slot, const ParticleStore& p, const ContactRows& rows,
-                                 const StepCounters& counters, bool baffle_closed, bool rebuild) {
+                                 const StepCounters& counters, bool baffle_closed, bool rebuild,
+                                 const std::vector<uint8_t>* owned) {
     const int64_t n = m_n, base = slot * n, P = m_total;
     std::vector<Vec3> x(n), v(n), f(n), w(n), t(n), wall(n * kWallSlots);
     std::vector<Real> radius(n, 1), mass(n, 1);
@@ -763,7 +826,7 @@ void DeviceEngine<FS>::load_slot(int slot, const ParticleStore& p, const Contact
         f[id] = p.force[a];
         radius[id] = p.radius[a];
         mass[id] = p.mass[a];
-        state[id] = p.active[a] ? kActive : kOut;
+        state[id] = !p.active[a] ? kOut : owned && !(*owned)[a] ? kGhost : kActive;
         exited[id] = p.exited[a];
         if constexpr (FS::kFriction) {
             w[id] = p.omega[a];
@@ -824,7 +887,8 @@ void DeviceEngine<FS>::load_slot(int slot, const ParticleStore& p, const Contact
 }
 
 template <class FS>
-void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows) {
+void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows,
+                                  bool keep_ghost_partners) {
     const int64_t n = m_n, base = slot * n, P = m_total;
     std::vector<Vec3> x(n), v(n), f(n), w(n), t(n), wall(n * kWallSlots);
     std::vector<Real> radius(n), mass(n);
@@ -881,8 +945,10 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows)
         const int64_t q = at[id];
         if (state[q] != kActive) continue;
         for (int e = 0; e < count[q]; ++e) {
-            const int64_t pid = id_at[partner[e * n + q] - base];
-            if (index_of[pid] < 0) continue;  // partner gone: its history was zero anyway
+            const int64_t pq = partner[e * n + q] - base;
+            const int64_t pid = id_at[pq];
+            const bool ghost = keep_ghost_partners && state[pq] == kGhost;
+            if (index_of[pid] < 0 && !ghost) continue;  // partner gone: its history was zero anyway
             rows.partner.push_back(index_of[pid]);
             rows.partner_id.push_back(pid);
             if constexpr (FS::kFriction) rows.history.push_back(history[e * n + q]);

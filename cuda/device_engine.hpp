@@ -9,6 +9,7 @@
 #include "cuda/device_buffer.hpp"
 #include "cuda/device_layout.hpp"
 #include "model/sim_params.hpp"
+#include "sim/local_state.hpp"
 #include "sim/pour.hpp"
 #include "state/particle_store.hpp"
 
@@ -45,10 +46,14 @@ public:
 
     /// Host-driven slot: replaces its particles and rows (history kept by partner id), with
     /// forces as stored; `rebuild` = rebuild the rows now (loading many slots: only the last).
+    /// With `owned` (a decomposition), particles with owned[i] == 0 become ghosts.
     void load_slot(int slot, const ParticleStore& p, const ContactRows& rows,
-                   const StepCounters& counters, bool baffle_closed, bool rebuild = true);
-    /// The slot's particles still in the simulation, in id order, with their rows.
-    void store_slot(int slot, ParticleStore& p, ContactRows& rows);
+                   const StepCounters& counters, bool baffle_closed, bool rebuild = true,
+                   const std::vector<uint8_t>* owned = nullptr);
+    /// The slot's particles still in the simulation (kActive), in id order, with their rows;
+    /// with `keep_ghost_partners`, entries whose partner is a ghost stay (partner index -1,
+    /// known by id).
+    void store_slot(int slot, ParticleStore& p, ContactRows& rows, bool keep_ghost_partners = false);
     /// Opening drops the slot's baffle histories.
     void set_baffle(int slot, bool closed);
     StepCounters counters(int slot);
@@ -66,6 +71,19 @@ public:
     /// multiple of check_every and every check_every steps the stage kernel runs.
     void advance(int64_t steps, bool device_checks);
     void synchronize();
+    /// The stream all the engine's work goes to.
+    cudaStream_t stream() const { return m_stream; }
+
+    // Decomposition (one host-driven slot loaded with ghosts and never rebuilt on the device:
+    // indices stay ids; the host decides the rebuilds and refreshes the ghosts between them).
+    /// First half kick and drift; waits, and returns the step's exits and largest displacement.
+    FirstHalfStep first_half_step();
+    /// Forces and the second half kick.
+    void second_half_step();
+    /// out[k] = the refresh of particle idx[k] (device arrays).
+    void pack_ghosts(const int32_t* idx, int64_t count, GhostUpdate* out);
+    /// Ghost idx[k] takes in[k] (device arrays).
+    void unpack_ghosts(const int32_t* idx, int64_t count, const GhostUpdate* in);
     /// Bytes of device memory held.
     std::size_t device_bytes() const;
 

@@ -15,8 +15,10 @@ namespace hopper::cuda {
 /// dense pile lists 10 to 20 with a skin of 0.1 d to 0.3 d; more is reported as an error.
 constexpr int kMaxRow = 32;
 
-/// Values of the per-particle state byte. Kernels treat only kActive as present.
-enum ParticleState : uint8_t { kOut = 0, kActive = 1, kPending = 2 };
+/// Values of the per-particle state byte. Kernels integrate and compute forces for kActive
+/// only; a partner is present when its state is kActive or kGhost (another rank's particle,
+/// refreshed every step; pending particles are never anyone's partner).
+enum ParticleState : uint8_t { kOut = 0, kActive = 1, kPending = 2, kGhost = 3 };
 
 /// A uniform grid of cells over one replica's funnel; every replica has its own copy of it,
 /// and the cell key (slot, cell) keeps neighbour search inside a replica. Centres outside are
@@ -76,6 +78,8 @@ struct Control {
     int overflow;                       ///< a row ran out of room
     long long rebuilds;
     unsigned blocks_done;               ///< blocks of the kick-drift kernel done this step
+    unsigned long long last_disp2_bits; ///< the largest squared displacement of the last step
+    unsigned long long exits_total;     ///< exits counted since the engine started
 };
 
 /// The bit pattern of a double and back (host and device).

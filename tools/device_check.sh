@@ -11,7 +11,7 @@ set -uo pipefail
 OUT=${OUT:-device-out}
 LOG=$(mktemp -d)  # every log; packed into $OUT/logs.tar.gz at the end (few files come back)
 mkdir -p "$OUT"
-STEPS=${STEPS:-build tests ensemble bench sanitizer}
+STEPS=${STEPS:-build tests mpi ensemble bench sanitizer}
 BASELINE=${BASELINE:-}
 LANES=${LANES:-}
 summary=()
@@ -25,9 +25,9 @@ step() {  # name, time limit [s], command...
     tail -n 25 "$LOG/$name.log"
 }
 card=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader); echo "$card"
-configure() {  # source dir, build dir
+configure() {  # source dir, build dir, extra options
     cmake -S "$1" -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON \
-        -DDEM_SKIP_GPU_TESTS=OFF -DDEM_ENABLE_MPI=OFF
+        -DDEM_SKIP_GPU_TESTS=OFF "${@:3}"
 }
 if [[ -n "$BASELINE" && " $STEPS " == *" baseline "* ]]; then  # built alongside, 6 cores
     rm -rf /tmp/baseline-src && mkdir -p /tmp/baseline-src && tar -xf "$BASELINE" -C /tmp/baseline-src
@@ -36,8 +36,16 @@ if [[ -n "$BASELINE" && " $STEPS " == *" baseline "* ]]; then  # built alongside
     baseline_pid=$!
 fi
 export -f configure
-step build 400 bash -c 'configure . build-gpu && cmake --build build-gpu -j 12'
+# MPI when the machine has it (the multi-rank GPU path), else without
+step build 400 bash -c '(configure . build-gpu || configure . build-gpu -DDEM_ENABLE_MPI=OFF) &&
+    cmake --build build-gpu -j 12'
 step tests 150 bash -c 'OMP_NUM_THREADS=4 build-gpu/tests/backend_tests'
+# the decomposition's GPU path: 1 and 2 ranks sharing the GPU, tests and a whole run
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=2
+step mpi 300 bash -c 'set -e; for n in 1 2; do
+      mpirun --oversubscribe -np $n build-gpu/tests/mpi_tests --gtest_filter="*Gpu*"; done
+    mpirun --oversubscribe -np 2 build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda \
+      --out /tmp/split_cuda.h5 --overwrite --quiet'
 step ensemble 120 bash -c 'build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda --replicas 200 \
     --out "$OUT/ensemble_cuda.h5" --overwrite --quiet'
 bench_args="--backend cuda --scene input/flat_D3.yaml --pile /tmp/flat_D3.pile.h5 --warmup 1000 --steps 2000"

@@ -89,14 +89,12 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
     return kExitOk;
 }
 
-/// One replica over several MPI ranks: slabs along the funnel axis, the decomposed CPU
-/// backend; rank 0 writes the row and the progress line (from totals over the ranks).
+/// One replica over several MPI ranks: slabs along the funnel axis (or the METIS map), the
+/// decomposed backend (CPU, or one GPU per rank); rank 0 writes the row and the progress line
+/// (from totals over the ranks).
 int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& features,
                    const SimParams& params, BackendKind kind, const std::string& out,
                    const Comm& comm) {
-    if (kind == BackendKind::Cuda)
-        throw RunError("one replica over several ranks runs on the CPU backend for now (the GPU "
-                       "path of the decomposition is not built yet); drop --backend cuda");
     if (o.checkpoint_every > 0 || !o.restart.empty() || scene.snapshot_every > 0)
         throw RunError("checkpoints, restarts and snapshots of a run over several ranks are not "
                        "gathered yet; run without them (or on one rank)");
@@ -104,8 +102,8 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     if (scene.decomposition_graph)
         map = make_graph_map(map.grid, std::vector<double>(map.grid.cells(), 1.0), comm.size());
     ReplicaRun replica(scene,
-                       make_decomposed_cpu_backend(features, params, comm, map,
-                                                   static_cast<int>(scene.rebalance_every)),
+                       make_decomposed_backend(kind, features, params, comm, map,
+                                               static_cast<int>(scene.rebalance_every)),
                        0, comm);
     const bool writer = comm.rank() == 0;
     std::unique_ptr<ResultsFile> results;
@@ -162,6 +160,7 @@ int run_command(const RunOptions& o) {
     if (kind == BackendKind::Cuda && cuda_device_count() == 0)
         throw RunError("--backend cuda: no CUDA device is visible (check nvidia-smi and "
                        "CUDA_VISIBLE_DEVICES)");
+    if (kind == BackendKind::Cuda && comm.size() > 1) select_gpu_of_rank(comm.rank());
     if (o.replicas > 1 || o.first_replica > 0)
         return run_replicas(o, scene, features, kind, out, comm);
     if (comm.size() > 1) return run_decomposed(o, scene, features, params, kind, out, comm);

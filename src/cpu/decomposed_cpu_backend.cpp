@@ -1,121 +1,56 @@
-#include <omp.h>
-
-#include <algorithm>
-#include <cstring>
-#include <numeric>
-#include <unordered_set>
-
-#include "core/bytes.hpp"
-#include "cpu/contact_rows_builder.hpp"
 #include "cpu/force_loops.hpp"
-#include "mpi/halo_plan.hpp"
-#include "physics/integration.hpp"
-#include "sim/backend.hpp"
-#include "sim/decomposition.hpp"
+#include "sim/decomposed_backend_of.hpp"
 
 namespace hopper {
 
 namespace {
 
-/// Everything an owned particle carries when it changes rank (its row entries travel apart).
-struct MigrantRecord {
-    int64_t id;
-    Vec3 x, v, f, w, t;
-    Vec3 wall[kWallSlots];
-    Real radius, mass;
-    uint8_t active, exited;
-    int32_t row_length;
-};
-
-/// One entry of a migrating particle's contact row: the partner and the pair's history.
-struct RowEntry {
-    int64_t partner_id;
-    Vec3 history;
-};
-
-/// A ghost: what the force loop reads of another rank's particle.
-struct GhostRecord {
-    int64_t id;
-    Vec3 x, v, w;
-    Real radius, mass;
-    uint8_t active;
-};
-
-/// The per-step refresh of a ghost (the rest does not change between rebuilds).
-struct GhostUpdate {
-    Vec3 x, v, w;
-    uint8_t active;
-};
-
-/// The CPU backend for one rank of a domain decomposition (design.md "Domain decomposition").
-/// The local store holds this rank's owned particles and its ghosts together, in id order, so
-/// index order is id order, rows are sorted by partner id and pairs are oriented by id as on
-/// one rank: a pair across a boundary is evaluated on both sides with the same inputs, and its
-/// two history copies stay exact mirrors. At each neighbour rebuild (decided from the global
-/// largest displacement) particles migrate to their new owners with their wall histories and
-/// contact rows, and the ghosts are re-planned; between rebuilds the ghosts' positions,
-/// velocities and flags are refreshed every step. Results are bit for bit those of one rank.
+/// The CPU's loops on a rank's local state, in place (DecomposedBackendOf's `Local`).
 template <class FS>
-class DecomposedCpuBackend final : public DecomposedBackend {
+class CpuLocal {
 public:
-    DecomposedCpuBackend(const SimParams& params, const Comm& comm, OwnershipMap map,
-                         int rebalance_every)
-        : m_params(params), m_comm(comm), m_map(std::move(map)), m_rebalance_every(rebalance_every) {}
+    explicit CpuLocal(const SimParams& params) : m_params(params) {}
 
-    std::string name() const override { return "cpu-decomposed"; }
+    void upload(LocalState&, bool) {}
 
-    DecompositionStats stats() const override {
-        DecompositionStats st = m_stats;
-        st.owned = 0;
-        st.ghosts = 0;
-        st.contacts = 0;
-        for (std::size_t i = 0; i < m_local.size(); ++i) {
-            if (!m_local.active[i]) continue;
-            if (m_owned[i]) {
-                ++st.owned;
-                st.contacts += m_rows.row_start[i + 1] - m_rows.row_start[i];
-            } else {
-                ++st.ghosts;
-            }
-        }
-        return st;
+    FirstHalfStep first_half(LocalState& s) {
+        return kick_drift<FS>(m_params, s.p, s.reference, s.owned.data());
     }
 
-    /// Each rank passes its part of the state, possibly with particles that every rank passes
-    /// alike (a new pour layer): every particle goes to the owner of its cell, and copies of
-    /// one particle arriving from several ranks are kept once.
-    void load(const SimState& state) override {
-        const ParticleStore& p = state.particles;
-        const int R = m_comm.size();
-        std::vector<std::vector<MigrantRecord>> out(R);
-        std::vector<std::vector<RowEntry>> out_rows(R);
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (!p.active[i]) continue;
-            const int dest = m_map.owner_of(p.position[i]);
-            MigrantRecord r = pack(p, i);
-            r.row_length = 0;
-            if (state.rows.rows() > i) {
-                for (int64_t k = state.rows.row_start[i]; k < state.rows.row_start[i + 1]; ++k) {
-                    out_rows[dest].push_back(
-                        {state.rows.partner_id[k],
-                         FS::kFriction && !state.rows.history.empty() ? state.rows.history[k] : Vec3{}});
-                    ++r.row_length;
-                }
-            }
-            out[dest].push_back(r);
-        }
-        receive_migrants(out, out_rows, /*drop_copies=*/true);
+    std::vector<GhostUpdate> pack(const LocalState& s, int rank) const {
+        std::vector<GhostUpdate> u;
+        u.reserve(s.send[rank].size());
+        for (int32_t i : s.send[rank])
+            u.push_back({s.p.position[i], s.p.velocity[i], FS::kFriction ? s.p.omega[i] : Vec3{},
+                         s.p.active[i]});
+        return u;
     }
 
-    /// This rank's owned particles (with their rows).
-    void store(SimState& state) const override {
-        state = SimState{};
+    void unpack(LocalState& s, int rank, const std::vector<GhostUpdate>& u) {
+        for (std::size_t k = 0; k < u.size(); ++k) {
+            const int32_t i = s.ghost_slots[rank][k];
+            s.p.position[i] = u[k].x;
+            s.p.velocity[i] = u[k].v;
+            if constexpr (FS::kFriction) s.p.omega[i] = u[k].w;
+            s.p.active[i] = u[k].active;
+        }
+    }
+
+    void second_half(LocalState& s, bool baffle_closed) {
+        compute_forces<FS>(m_params, baffle_closed, s.p, s.rows, s.owned.data());
+        second_kick<FS>(m_params, s.p, s.owned.data());
+    }
+
+    /// The owned particles still in the simulation, with their rows (a ghost partner has
+    /// partner index -1 and is known by its id).
+    SimState owned_state(const LocalState& s) const {
+        SimState state;
         ParticleStore& out = state.particles;
         out.rotation = FS::kFriction;
-        const ParticleStore& p = m_local;
+        const ParticleStore& p = s.p;
         std::vector<int32_t> index_of(p.size(), -1);
         for (std::size_t i = 0; i < p.size(); ++i) {
-            if (!m_owned[i] || !p.active[i]) continue;
+            if (!s.owned[i] || !p.active[i]) continue;
             index_of[i] = static_cast<int32_t>(out.size());
             out.append(p.id[i], p.position[i], p.velocity[i], FS::kFriction ? p.omega[i] : Vec3{},
                        p.radius[i], p.mass[i], Vec3{});
@@ -123,285 +58,38 @@ public:
             out.exited.back() = p.exited[i];
             if constexpr (FS::kFriction) {
                 out.torque.back() = p.torque[i];
-                for (int s = 0; s < kWallSlots; ++s)
-                    out.wall_history[(out.size() - 1) * kWallSlots + s] = p.wall_history[i * kWallSlots + s];
+                for (int w = 0; w < kWallSlots; ++w)
+                    out.wall_history[(out.size() - 1) * kWallSlots + w] = p.wall_history[i * kWallSlots + w];
             }
         }
         ContactRows& rows = state.rows;
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (index_of[i] < 0) continue;
-            for (int64_t k = m_rows.row_start[i]; k < m_rows.row_start[i + 1]; ++k) {
-                const int32_t j = m_rows.partner[k];
-                rows.partner.push_back(index_of[j]);  // -1 for a ghost partner: keyed by id
+            for (int64_t k = s.rows.row_start[i]; k < s.rows.row_start[i + 1]; ++k) {
+                const int32_t j = s.rows.partner[k];
+                rows.partner.push_back(index_of[j]);
                 rows.partner_id.push_back(p.id[j]);
-                if constexpr (FS::kFriction) rows.history.push_back(m_rows.history[k]);
+                if constexpr (FS::kFriction) rows.history.push_back(s.rows.history[k]);
             }
             rows.row_start.push_back(static_cast<int64_t>(rows.partner.size()));
         }
+        return state;
     }
 
-    void set_baffle(bool closed) override {
+    Observation observe(const LocalState& s) const {
+        return observe_particles<FS>(m_params, s.p, s.owned.data());
+    }
+
+    /// Opening the baffle drops its wall histories.
+    void set_baffle(LocalState& s, bool closed) {
         if (m_baffle_closed && !closed && FS::kFriction)
-            for (std::size_t i = 0; i < m_local.size(); ++i)
-                m_local.wall_history[i * kWallSlots + kWallBaffle] = Vec3{};
+            for (std::size_t i = 0; i < s.p.size(); ++i) s.p.wall_history[i * kWallSlots + kWallBaffle] = Vec3{};
         m_baffle_closed = closed;
     }
 
-    void advance(int64_t steps, StepCounters& c) override {
-        for (int64_t s = 0; s < steps; ++s) step(c);
-    }
-
-    Observation observe() const override {
-        return observe_particles<FS>(m_params, m_local, m_owned.data());
-    }
-
 private:
-    MigrantRecord pack(const ParticleStore& p, std::size_t i) const {
-        MigrantRecord r{};
-        r.id = p.id[i];
-        r.x = p.position[i];
-        r.v = p.velocity[i];
-        r.f = p.force[i];
-        r.radius = p.radius[i];
-        r.mass = p.mass[i];
-        r.active = p.active[i];
-        r.exited = p.exited[i];
-        if constexpr (FS::kFriction) {
-            r.w = p.omega[i];
-            r.t = p.torque[i];
-            for (int s = 0; s < kWallSlots; ++s) r.wall[s] = p.wall_history[i * kWallSlots + s];
-        }
-        return r;
-    }
-
-    void step(StepCounters& c) {
-        const double t0 = omp_get_wtime();
-        ParticleStore& p = m_local;
-        const FirstHalfStep first = kick_drift<FS>(m_params, p, m_reference, m_owned.data());
-        int64_t exits = first.exits;
-        const Real max_disp2 = first.max_disp2;
-        ++c.step;
-        exits = m_comm.sum(exits);
-        if (exits > 0) {
-            c.exits += exits;
-            c.last_exit_step = c.step;
-        }
-        const Real half_skin = m_params.skin / 2;
-        if (m_comm.max(max_disp2) > half_skin * half_skin) {
-            const double m0 = omp_get_wtime();
-            rebuild();
-            m_stats.migration_seconds += omp_get_wtime() - m0;
-            ++m_stats.rebuilds;
-            ++c.rebuilds;
-        } else {
-            const double h0 = omp_get_wtime();
-            refresh_ghosts();
-            m_stats.halo_seconds += omp_get_wtime() - h0;
-        }
-        compute_forces<FS>(m_params, m_baffle_closed, p, m_rows, m_owned.data());
-        second_kick<FS>(m_params, p, m_owned.data());
-        m_stats.step_seconds += omp_get_wtime() - t0;
-        ++m_stats.steps;
-    }
-
-    /// New boundaries from the measured cost (particles + listed contacts per coarse cell, summed
-    /// over the ranks), by the same method as the current map. Ownership never changes a result.
-    void rebalance() {
-        const CoarseGrid& g = m_map.grid;
-        std::vector<double> cost(g.cells(), 0.0);
-        for (std::size_t i = 0; i < m_local.size(); ++i)
-            if (m_owned[i] && m_local.active[i])
-                cost[g.cell_of(m_local.position[i])] += 1 + double(m_rows.row_start[i + 1] - m_rows.row_start[i]);
-        m_comm.sum(cost);
-        m_map = m_map.method == "graph" ? make_graph_map(g, cost, m_comm.size())
-                                        : make_slab_map(g, cost, m_comm.size());
-        ++m_stats.rebalances;
-    }
-
-    /// Migration: every owned particle goes to the owner of its cell with its row; removed
-    /// particles are dropped wherever they are.
-    void rebuild() {
-        if (m_rebalance_every > 0 && ++m_rebuilds_since_balance >= m_rebalance_every) {
-            rebalance();
-            m_rebuilds_since_balance = 0;
-        }
-        const ParticleStore& p = m_local;
-        const int R = m_comm.size();
-        std::vector<std::vector<MigrantRecord>> out(R);
-        std::vector<std::vector<RowEntry>> out_rows(R);
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (!m_owned[i] || !p.active[i]) continue;
-            const int dest = m_map.owner_of(p.position[i]);
-            MigrantRecord r = pack(p, i);
-            r.row_length = static_cast<int32_t>(m_rows.row_start[i + 1] - m_rows.row_start[i]);
-            for (int64_t k = m_rows.row_start[i]; k < m_rows.row_start[i + 1]; ++k)
-                out_rows[dest].push_back({p.id[m_rows.partner[k]],
-                                          FS::kFriction ? m_rows.history[k] : Vec3{}});
-            out[dest].push_back(r);
-        }
-        receive_migrants(out, out_rows, /*drop_copies=*/false);
-    }
-
-    /// Sends out[r] (with their row entries) to rank r and settles what arrives here.
-    void receive_migrants(const std::vector<std::vector<MigrantRecord>>& out,
-                          const std::vector<std::vector<RowEntry>>& out_rows, bool drop_copies) {
-        const int R = m_comm.size();
-        std::vector<std::vector<char>> send(R), send_rows(R);
-        for (int r = 0; r < R; ++r) {
-            send[r] = to_bytes(out[r]);
-            send_rows[r] = to_bytes(out_rows[r]);
-        }
-        const auto got = m_comm.exchange(send);
-        const auto got_rows = m_comm.exchange(send_rows);
-        std::vector<MigrantRecord> mine;
-        std::vector<RowEntry> entries;
-        std::unordered_set<int64_t> seen;
-        for (int r = 0; r < R; ++r) {
-            const auto recs = from_bytes<MigrantRecord>(got[r]);
-            const auto rows = from_bytes<RowEntry>(got_rows[r]);
-            std::size_t e = 0;
-            for (const MigrantRecord& m : recs) {
-                const bool copy = drop_copies && seen.count(m.id) > 0;
-                if (!copy) {
-                    mine.push_back(m);
-                    entries.insert(entries.end(), rows.begin() + e, rows.begin() + e + m.row_length);
-                    if (drop_copies) seen.insert(m.id);
-                }
-                e += m.row_length;
-            }
-        }
-        settle_particles(std::move(mine), std::move(entries));
-    }
-
-    /// Makes `mine` (records with their row entries, in the order received) the owned set,
-    /// fetches the ghosts and builds the rows, histories carried over by partner id.
-    void settle_particles(std::vector<MigrantRecord> mine, std::vector<RowEntry> entries) {
-        // rows of each record, then everything in id order
-        std::vector<int64_t> first(mine.size() + 1, 0);
-        for (std::size_t k = 0; k < mine.size(); ++k) first[k + 1] = first[k] + mine[k].row_length;
-        std::vector<std::size_t> order(mine.size());
-        std::iota(order.begin(), order.end(), 0);
-        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return mine[a].id < mine[b].id; });
-
-        // ghosts from the other ranks, planned from the owned positions
-        std::vector<Vec3> owned_x;
-        for (std::size_t k : order) owned_x.push_back(mine[k].x);
-        const HaloPlan plan = plan_halo(m_map, m_comm.rank(), owned_x, std::vector<uint8_t>(owned_x.size(), 1));
-        const int R = m_comm.size();
-        std::vector<std::vector<char>> send(R);
-        for (int r = 0; r < R; ++r) {
-            std::vector<GhostRecord> g;
-            for (int32_t q : plan.send[r]) {
-                const MigrantRecord& m = mine[order[q]];
-                g.push_back({m.id, m.x, m.v, m.w, m.radius, m.mass, m.active});
-            }
-            send[r] = to_bytes(g);
-        }
-        const auto got = m_comm.exchange(send);
-        struct Ghost {
-            GhostRecord g;
-            int from;
-            int32_t at;  ///< position in the sender's list
-        };
-        std::vector<Ghost> ghosts;
-        for (int r = 0; r < R; ++r) {
-            const auto recs = from_bytes<GhostRecord>(got[r]);
-            for (std::size_t k = 0; k < recs.size(); ++k) ghosts.push_back({recs[k], r, static_cast<int32_t>(k)});
-        }
-        std::sort(ghosts.begin(), ghosts.end(), [](const Ghost& a, const Ghost& b) { return a.g.id < b.g.id; });
-
-        // the local store: owned and ghosts merged in id order
-        ParticleStore p;
-        p.rotation = FS::kFriction;
-        p.reserve(mine.size() + ghosts.size());
-        m_owned.clear();
-        ContactRows old;  // old rows in the new order (ghosts: none)
-        std::vector<int32_t> send_index;  // local index of each owned particle in `order`
-        m_ghost_slots.assign(R, {});
-        std::size_t a = 0, b = 0;
-        while (a < order.size() || b < ghosts.size()) {
-            const bool take_owned = b == ghosts.size() || (a < order.size() && mine[order[a]].id < ghosts[b].g.id);
-            if (take_owned) {
-                const MigrantRecord& m = mine[order[a]];
-                p.append(m.id, m.x, m.v, m.w, m.radius, m.mass, Vec3{});
-                p.force.back() = m.f;
-                p.active.back() = m.active;
-                p.exited.back() = m.exited;
-                if constexpr (FS::kFriction) {
-                    p.torque.back() = m.t;
-                    for (int s = 0; s < kWallSlots; ++s) p.wall_history[(p.size() - 1) * kWallSlots + s] = m.wall[s];
-                }
-                for (int64_t k = first[order[a]]; k < first[order[a] + 1]; ++k) {
-                    old.partner.push_back(-1);
-                    old.partner_id.push_back(entries[k].partner_id);
-                    if constexpr (FS::kFriction) old.history.push_back(entries[k].history);
-                }
-                send_index.push_back(static_cast<int32_t>(p.size() - 1));
-                m_owned.push_back(1);
-                ++a;
-            } else {
-                const Ghost& g = ghosts[b];
-                p.append(g.g.id, g.g.x, g.g.v, g.g.w, g.g.radius, g.g.mass, Vec3{});
-                p.active.back() = g.g.active;
-                m_ghost_slots[g.from].push_back(static_cast<int32_t>(p.size() - 1));
-                m_owned.push_back(0);
-                ++b;
-            }
-            old.row_start.push_back(static_cast<int64_t>(old.partner.size()));
-        }
-        // m_ghost_slots[r] is in id order, the order rank r sent them in: the refreshes
-        // arrive in the same order
-        m_send.assign(R, {});
-        for (int r = 0; r < R; ++r)
-            for (int32_t q : plan.send[r]) m_send[r].push_back(send_index[q]);
-
-        std::vector<int32_t> identity(p.size());
-        std::iota(identity.begin(), identity.end(), 0);
-        m_local = std::move(p);
-        ContactRows fresh;
-        build_contact_rows(m_local, m_params.skin, m_params.max_radius, old, identity, FS::kFriction, fresh);
-        m_rows = std::move(fresh);
-        m_reference = m_local.position;
-    }
-
-    /// Positions, velocities, spins and flags of the ghosts, from their owners.
-    void refresh_ghosts() {
-        const int R = m_comm.size();
-        if (R == 1) return;
-        std::vector<std::vector<char>> send(R);
-        for (int r = 0; r < R; ++r) {
-            std::vector<GhostUpdate> u;
-            for (int32_t i : m_send[r])
-                u.push_back({m_local.position[i], m_local.velocity[i],
-                             FS::kFriction ? m_local.omega[i] : Vec3{}, m_local.active[i]});
-            send[r] = to_bytes(u);
-        }
-        const auto got = m_comm.exchange(send);
-        for (int r = 0; r < R; ++r) {
-            const auto u = from_bytes<GhostUpdate>(got[r]);
-            for (std::size_t k = 0; k < u.size(); ++k) {
-                const int32_t i = m_ghost_slots[r][k];
-                m_local.position[i] = u[k].x;
-                m_local.velocity[i] = u[k].v;
-                if constexpr (FS::kFriction) m_local.omega[i] = u[k].w;
-                m_local.active[i] = u[k].active;
-            }
-        }
-    }
-
     SimParams m_params;
-    const Comm& m_comm;
-    OwnershipMap m_map;
-    ParticleStore m_local;            ///< owned and ghosts, in id order
-    std::vector<uint8_t> m_owned;     ///< 1 for owned, 0 for ghosts
-    ContactRows m_rows;
-    std::vector<Vec3> m_reference;    ///< positions at the last rebuild
-    std::vector<std::vector<int32_t>> m_send;         ///< owned local indices sent to each rank
-    std::vector<std::vector<int32_t>> m_ghost_slots;  ///< local indices of each rank's ghosts
     bool m_baffle_closed = true;
-    int m_rebalance_every = 0;         ///< rebuilds between rebalances (0: never)
-    int m_rebuilds_since_balance = 0;
-    DecompositionStats m_stats;
 };
 
 }  // namespace
@@ -419,7 +107,9 @@ std::unique_ptr<DecomposedBackend> make_decomposed_cpu_backend(const Features& f
                                                                const OwnershipMap& map,
                                                                int rebalance_every) {
     return dispatch_features(features, [&](auto fs) -> std::unique_ptr<DecomposedBackend> {
-        return std::make_unique<DecomposedCpuBackend<decltype(fs)>>(params, comm, map, rebalance_every);
+        using FS = decltype(fs);
+        return std::make_unique<DecomposedBackendOf<FS, CpuLocal<FS>>>("cpu-decomposed", params, comm,
+                                                                       map, rebalance_every);
     });
 }
 

@@ -5,6 +5,7 @@
 #include "model/sim_params.hpp"
 #include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
+#include "sim/local_state.hpp"
 #include "sim/observation.hpp"
 #include "state/particle_store.hpp"
 
@@ -33,12 +34,6 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
         if constexpr (FS::kFriction) p.torque[i] = ft.torque;
     }
 }
-
-/// What the first half of a step reports.
-struct FirstHalfStep {
-    int64_t exits = 0;     ///< particles counted out of the orifice this step
-    Real max_disp2 = 0;    ///< largest squared displacement since the last rebuild
-};
 
 /// Velocity Verlet's first half kick and drift of every active particle (with `owned`, only
 /// those with owned[i] != 0), counting the exits below the orifice and removing particles

@@ -1,5 +1,8 @@
 #include "sim/backend_factory.hpp"
 
+#include <cstdlib>
+#include <string>
+
 #include "core/error.hpp"
 
 namespace hopper {
@@ -45,6 +48,26 @@ std::unique_ptr<ReplicaPool> make_replica_pool(BackendKind kind, const SceneDesc
 #endif
     if (kind == BackendKind::Cuda) parse_backend("cuda");
     return make_cpu_replica_pool(base, slots);
+}
+
+std::unique_ptr<DecomposedBackend> make_decomposed_backend(BackendKind kind, const Features& features,
+                                                           const SimParams& params, const Comm& comm,
+                                                           const OwnershipMap& map, int rebalance_every) {
+#ifdef HOPPER_WITH_CUDA
+    if (kind == BackendKind::Cuda)
+        return make_decomposed_cuda_backend(features, params, comm, map, rebalance_every);
+#endif
+    if (kind == BackendKind::Cuda) parse_backend("cuda");
+    return make_decomposed_cpu_backend(features, params, comm, map, rebalance_every);
+}
+
+void select_gpu_of_rank(int rank) {
+    const int gpus = cuda_device_count();
+    if (gpus == 0) return;
+    if (const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_RANK")) rank = std::atoi(local);
+#ifdef HOPPER_WITH_CUDA
+    cuda_runtime_set_device(rank % gpus);
+#endif
 }
 
 }  // namespace hopper

@@ -6,6 +6,7 @@
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
+#include "sim/decomposition.hpp"
 #include "sim/replica_pool.hpp"
 
 namespace hopper {
@@ -33,6 +34,16 @@ std::unique_ptr<Backend> make_backend(BackendKind kind, const Features& features
 /// scene's features, time step, materials and particle count.
 std::unique_ptr<ReplicaPool> make_replica_pool(BackendKind kind, const SceneDesc& base, int slots);
 
+/// One rank's backend of a domain decomposition (sim/decomposition.hpp), on the CPU or on
+/// this rank's GPU.
+std::unique_ptr<DecomposedBackend> make_decomposed_backend(BackendKind kind, const Features& features,
+                                                           const SimParams& params, const Comm& comm,
+                                                           const OwnershipMap& map, int rebalance_every);
+
+/// One GPU per rank: rank r of a node (OMPI_COMM_WORLD_LOCAL_RANK, else `rank`) takes GPU
+/// r mod (GPUs visible); ranks beyond the GPU count share them. Without CUDA: nothing.
+void select_gpu_of_rank(int rank);
+
 /// The CPU pool: each replica through ReplicaRun with the CPU backend, one after another.
 std::unique_ptr<ReplicaPool> make_cpu_replica_pool(const SceneDesc& base, int slots);
 
@@ -40,6 +51,12 @@ std::unique_ptr<ReplicaPool> make_cpu_replica_pool(const SceneDesc& base, int sl
 // defined in cuda/ (built only with the CUDA backend)
 std::unique_ptr<Backend> make_cuda_backend(const Features& features, const SimParams& params);
 std::unique_ptr<ReplicaPool> make_cuda_replica_pool(const SceneDesc& base, int slots);
+std::unique_ptr<DecomposedBackend> make_decomposed_cuda_backend(const Features& features,
+                                                                const SimParams& params,
+                                                                const Comm& comm,
+                                                                const OwnershipMap& map,
+                                                                int rebalance_every);
+void cuda_runtime_set_device(int device);
 int cuda_runtime_device_count();
 std::string cuda_runtime_device_name();
 double cuda_runtime_copy_bandwidth();

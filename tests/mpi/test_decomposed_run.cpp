@@ -1,10 +1,13 @@
 // One scene over several ranks (slabs along the funnel axis): the same particles, bit for bit,
-// and the same result row as on one rank. Run under mpiexec with 1, 2 and 3 ranks.
+// and the same result row as on one rank. Run under mpiexec with 1, 2 and 3 ranks. The GPU
+// cases (one GPU per rank; ranks share a GPU when there are fewer) are skipped in a build
+// without CUDA; with CUDA and no GPU they fail unless the build has DEM_SKIP_GPU_TESTS=ON.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <map>
 
+#include "sim/backend_factory.hpp"
 #include "sim/decomposition.hpp"
 #include "sim/replica_run.hpp"
 #include "test_support.hpp"
@@ -85,6 +88,24 @@ void expect_one_rank_particles(std::unique_ptr<DecomposedBackend> split, const c
                 static_cast<long long>(rebalances));
 }
 
+/// Skips or fails a GPU test that cannot run here; selects this rank's GPU.
+#define REQUIRE_GPU()                                                                          \
+    do {                                                                                       \
+        if (!cuda_compiled()) GTEST_SKIP() << "built without the CUDA backend";                \
+        if (cuda_device_count() == 0) {                                                        \
+            if (kSkipGpuTests) GTEST_SKIP() << "no GPU; the build has DEM_SKIP_GPU_TESTS=ON";  \
+            FAIL() << "this CUDA build finds no GPU; configure with -DDEM_SKIP_GPU_TESTS=ON "   \
+                      "to skip the GPU tests";                                                 \
+        }                                                                                      \
+        select_gpu_of_rank(world_comm().rank());                                               \
+    } while (0)
+
+#ifdef HOPPER_SKIP_GPU_TESTS
+constexpr bool kSkipGpuTests = true;
+#else
+constexpr bool kSkipGpuTests = false;
+#endif
+
 TEST(DecomposedRun, ParticlesMatchOneRankBitForBit) {
     const Comm& comm = world_comm();
     const SceneDesc s = test::lattice_pile();
@@ -110,17 +131,37 @@ TEST(DecomposedRun, RunTimeRebalancingAndTheGraphMapChangeNoBit) {
 #endif
 }
 
-TEST(DecomposedRun, HopperRowMatchesOneRank) {
+/// The tiny hopper's result row over the ranks on `kind` equals the one-rank CPU row.
+void expect_one_rank_row(BackendKind kind) {
     const Comm& comm = world_comm();
     const SceneDesc s = load_scene(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml");
     const SimParams prm = make_sim_params(s);
-    ReplicaRun split(s, make_decomposed_cpu_backend(derive_features(s), prm, comm,
-                                                    default_slab_map(prm, comm.size())),
+    ReplicaRun split(s, make_decomposed_backend(kind, derive_features(s), prm, comm,
+                                                default_slab_map(prm, comm.size()), 20),
                      0, comm);
     const ReplicaResult a = split.run();
     ReplicaRun whole(s, make_cpu_backend(derive_features(s), prm));
     const ReplicaResult b = whole.run();
     test::expect_same_row(a, b);
+}
+
+TEST(DecomposedRun, HopperRowMatchesOneRank) { expect_one_rank_row(BackendKind::Cpu); }
+
+// The GPU path: device gather of the ghost refreshes, staged through pinned memory.
+TEST(DecomposedRunGpu, ParticlesMatchOneRankCpuBitForBit) {
+    REQUIRE_GPU();
+    const Comm& comm = world_comm();
+    const SceneDesc s = test::lattice_pile();
+    const SimParams prm = make_sim_params(s);
+    const OwnershipMap slabs = default_slab_map(prm, comm.size());
+    expect_one_rank_particles(make_decomposed_backend(BackendKind::Cuda, derive_features(s), prm, comm,
+                                                      slabs, 1),
+                              "GPU, slabs rebalanced at every rebuild");
+}
+
+TEST(DecomposedRunGpu, HopperRowMatchesOneRankCpu) {
+    REQUIRE_GPU();
+    expect_one_rank_row(BackendKind::Cuda);
 }
 
 }  // namespace

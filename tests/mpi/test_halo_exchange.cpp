@@ -88,7 +88,9 @@ TEST(HaloExchange, EveryGhostIsTheOwnersParticleAndNoneIsMissing) {
                     EXPECT_TRUE(ghosts.count(b.id)) << map.method << ": particle " << b.id
                                                     << " is missing on rank " << comm.rank();
                 }
-        if (comm.size() > 1) EXPECT_GT(comm.sum(needed), 0) << "the test saw no boundary";
+        if (comm.size() > 1) {
+            EXPECT_GT(comm.sum(needed), 0) << "the test saw no boundary";
+        }
     }
 }
 

@@ -1,0 +1,32 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+#include "state/particle_store.hpp"
+
+namespace hopper {
+
+/// What the first half of a step reports.
+struct FirstHalfStep {
+    int64_t exits = 0;     ///< particles counted out of the orifice this step
+    Real max_disp2 = 0;    ///< largest squared displacement since the last rebuild
+};
+
+/// The per-step refresh of a ghost (the rest does not change between rebuilds).
+struct GhostUpdate {
+    Vec3 x, v, w;
+    uint8_t active;
+};
+
+/// One rank's particles of a decomposition, as planned on the host at each rebuild.
+struct LocalState {
+    ParticleStore p;               ///< owned particles and ghosts, in id order
+    std::vector<uint8_t> owned;    ///< 1 for owned, 0 for ghosts
+    ContactRows rows;              ///< every local particle's row (a ghost's is not used)
+    std::vector<Vec3> reference;   ///< positions at the rebuild
+    std::vector<std::vector<int32_t>> send;         ///< owned local indices sent to each rank
+    std::vector<std::vector<int32_t>> ghost_slots;  ///< local indices of each rank's ghosts
+};
+
+}  // namespace hopper
