@@ -48,6 +48,7 @@ public:
 
     std::vector<GhostUpdate> pack(const LocalState& s, int rank) {
         const std::size_t n = s.send[rank].size();
+        if (n == 0) return {};
         m_engine->pack_ghosts(m_send[rank].data(), static_cast<int64_t>(n), m_updates.data());
         m_updates.download(m_staging.data(), n, 0, stream());
         m_engine->synchronize();
@@ -55,6 +56,7 @@ public:
     }
 
     void unpack(LocalState&, int rank, const std::vector<GhostUpdate>& u) {
+        if (u.empty()) return;
         std::copy(u.begin(), u.end(), m_staging.data());
         m_updates.upload(m_staging.data(), u.size(), 0, stream());
         m_engine->unpack_ghosts(m_ghosts[rank].data(), static_cast<int64_t>(u.size()), m_updates.data());

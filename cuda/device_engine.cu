@@ -772,14 +772,14 @@ std::size_t DeviceEngine<FS>::device_bytes() const {
 template <class FS>
 FirstHalfStep DeviceEngine<FS>::first_half_step() {
     const DeviceView d = view();
-    Control before;
-    m_control.download(&before, 1, 0, m_stream);
     kernels::kick_drift<FS, false><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
     HOPPER_CUDA_LAUNCHED();
-    Control after;
-    m_control.download(&after, 1, 0, m_stream);
+    Control k;
+    m_control.download(&k, 1, 0, m_stream);
     synchronize();
-    return {static_cast<int64_t>(after.exits_total - before.exits_total), bits_double(after.last_disp2_bits)};
+    const auto exits = static_cast<int64_t>(k.exits_total - m_exits_seen);
+    m_exits_seen = k.exits_total;
+    return {exits, bits_double(k.last_disp2_bits)};
 }
 
 template <class FS>

@@ -112,6 +112,7 @@ private:
     CellGridSpec m_grid;
     bool m_use_graphs = true;
     int m_lanes = 1;  ///< lanes per particle in the force kernel
+    unsigned long long m_exits_seen = 0;  ///< Control::exits_total at the last first_half_step
     cudaStream_t m_stream = nullptr;
 
     DeviceBuffer<Vec3> m_x, m_v, m_w, m_f, m_t, m_ref, m_wall;

@@ -6,7 +6,8 @@
 Rows are matched by (seed, replica). Prints how many replicas give identical rows (same end
 reason, avalanche size and step count) and the two-sample Kolmogorov-Smirnov test of the
 avalanche-size distributions (clogged replicas; censored ones are listed apart). Exits 1 when
-the distributions differ (p <= 0.05).
+the distributions differ (p <= 0.05), or, with fewer than two clogged replicas on a side, when
+any row differs.
 """
 import argparse
 import sys
@@ -48,6 +49,9 @@ def main():
     sa, sb = clogged(a), clogged(b)
     print(f"clogged: {na} {len(sa)}, {nb} {len(sb)}; censored: {na} {len(common) - len(sa)}, "
           f"{nb} {len(common) - len(sb)}")
+    if len(sa) < 2 or len(sb) < 2:
+        print("too few clogged replicas for a mean and a KS test")
+        return 0 if len(same) == len(common) else 1
     print(f"mean avalanche size: {na} {sa.mean():.2f} +- {sa.std(ddof=1) / np.sqrt(len(sa)):.2f}, "
           f"{nb} {sb.mean():.2f} +- {sb.std(ddof=1) / np.sqrt(len(sb)):.2f}")
     ks = stats.ks_2samp(sa, sb)

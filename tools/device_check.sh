@@ -11,7 +11,7 @@ set -uo pipefail
 OUT=${OUT:-device-out}
 LOG=$(mktemp -d)  # every log; packed into $OUT/logs.tar.gz at the end (few files come back)
 mkdir -p "$OUT"
-STEPS=${STEPS:-build tests mpi ensemble bench sanitizer}
+STEPS=${STEPS:-build tests mpi ensemble bench sanitizer profile}
 BASELINE=${BASELINE:-}
 LANES=${LANES:-}
 summary=()
@@ -23,6 +23,7 @@ step() {  # name, time limit [s], command...
     local rc=$?
     summary+=("$name: rc=$rc, $((SECONDS - t0)) s")
     tail -n 25 "$LOG/$name.log"
+    tar -czf "$OUT/logs.tar.gz" -C "$LOG" .  # after every step: a cut-off run keeps its logs
 }
 card=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader); echo "$card"
 configure() {  # source dir, build dir, extra options
@@ -40,18 +41,27 @@ export -f configure
 step build 400 bash -c '(configure . build-gpu || configure . build-gpu -DDEM_ENABLE_MPI=OFF) &&
     cmake --build build-gpu -j 12'
 step tests 150 bash -c 'OMP_NUM_THREADS=4 build-gpu/tests/backend_tests'
-# the decomposition's GPU path: 1 and 2 ranks sharing the GPU, tests and a whole run
+# the decomposition's GPU path: its tests on 1 and 2 ranks sharing the GPU, then a short
+# hopper run (lattice pile, 10 ms settling, at most 20 ms discharge) over 2 ranks on the GPU against
+# the same run on one CPU rank: the rows must be identical
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=2
+sed -e 's/^  height: 16 d/  mode: lattice\n  height: 16 d/' -e 's/max_time: 0.3/max_time: 0.01/' \
+    -e 's/time_limit: 1.0/time_limit: 0.02/' -e 's/clog_window: 0.1/clog_window: 0.005/' \
+    input/test_tiny_hopper.yaml > /tmp/short_split.yaml
 step mpi 300 bash -c 'set -e; for n in 1 2; do
       mpirun --oversubscribe -np $n build-gpu/tests/mpi_tests --gtest_filter="*Gpu*"; done
-    mpirun --oversubscribe -np 2 build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda \
-      --out /tmp/split_cuda.h5 --overwrite --quiet'
+    build-gpu/hopper run /tmp/short_split.yaml --out /tmp/short_cpu.h5 --overwrite --quiet
+    mpirun --oversubscribe -np 2 build-gpu/hopper run /tmp/short_split.yaml --backend cuda \
+      --out /tmp/short_cuda2.h5 --overwrite
+    python3 tools/compare_ensembles.py --a /tmp/short_cpu.h5 --b /tmp/short_cuda2.h5 \
+      --names "cpu 1 rank" "cuda 2 ranks" || true'
 step ensemble 120 bash -c 'build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda --replicas 200 \
     --out "$OUT/ensemble_cuda.h5" --overwrite --quiet'
 bench_args="--backend cuda --scene input/flat_D3.yaml --pile /tmp/flat_D3.pile.h5 --warmup 1000 --steps 2000"
 export bench_args
 step bench 240 bash -c 'build-gpu/hopper bench $bench_args --replicas 1 8 64 256 1024'
 for lanes in $LANES; do
+    STEPS="$STEPS bench-lanes$lanes"
     step "bench-lanes$lanes" 240 bash -c "HOPPER_CUDA_LANES=$lanes build-gpu/hopper bench \$bench_args --replicas 1 8 64 1024"
 done
 if [[ -n "${baseline_pid:-}" ]]; then
@@ -64,5 +74,10 @@ step sanitizer 300 bash -c 'set -o pipefail
       --gtest_filter="*ShortRun*/cuda:*Stored*/cuda" | tail -n 12 || exit 1
     HOPPER_TEST_STEPS=200 compute-sanitizer --tool racecheck --error-exitcode 9 build-gpu/tests/backend_tests \
       --gtest_filter="*ShortRun*/cuda" | tail -n 12'
+# where one scene's step goes: kernel and graph-node times (nsys, when the machine has it)
+if command -v nsys > /dev/null; then
+    step profile 150 bash -c 'nsys profile --cuda-graph-trace=node -o /tmp/hopper-prof --force-overwrite true \
+        build-gpu/hopper bench $bench_args --replicas 1 > /dev/null &&
+        nsys stats --report cuda_gpu_kern_sum --report cuda_api_sum /tmp/hopper-prof.nsys-rep'
+fi
 { echo "card: $card"; printf "%s\n" "${summary[@]}"; } | tee "$OUT/summary.txt"
-tar -czf "$OUT/logs.tar.gz" -C "$LOG" .

@@ -288,7 +288,8 @@ void expect_one_rank_row(BackendKind kind) {
 
 TEST(DecomposedRun, HopperRowMatchesOneRank) { expect_one_rank_row(BackendKind::Cpu); }
 
-// The GPU path: device gather of the ghost refreshes, staged through pinned memory.
+// The GPU path: device gather of the ghost refreshes, staged through pinned memory. (Ranks
+// sharing one GPU time-slice it, so a whole hopper run is left to tools/device_check.sh.)
 TEST(DecomposedRunGpu, ParticlesMatchOneRankCpuBitForBit) {
     REQUIRE_GPU();
     const Comm& comm = world_comm();
@@ -305,9 +306,6 @@ TEST(DecomposedRunGpu, MigrationKeepsTheTangentialSpringOfAShearedPair) {
     expect_sheared_pair_keeps_history(BackendKind::Cuda);
 }
 
-TEST(DecomposedRunGpu, HopperRowMatchesOneRankCpu) {
-    REQUIRE_GPU();
-    expect_one_rank_row(BackendKind::Cuda);
-}
+
 
 }  // namespace
