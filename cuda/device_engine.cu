@@ -35,8 +35,10 @@ int lanes_per_particle(int64_t particles) {
         if (v == "1" || v == "4" || v == "8") return std::stoi(v);
         throw RunError("HOPPER_CUDA_LANES must be 1, 4 or 8, not '" + v + "'");
     }
-    if (particles <= 40000) return 8;
-    if (particles <= 160000) return 4;
+    // measured on an H100 (bench/results/cuda.md): 8 lanes win at 5,000 particles, 1 lane at
+    // 40,000; spread the lanes while they stay within about 100,000 threads
+    for (const int lanes : {8, 4})
+        if (lanes * particles <= 100000) return lanes;
     return 1;
 }
 }  // namespace
