@@ -99,6 +99,7 @@ add_library(hopper_core STATIC
   src/cpu/decomposed_cpu_backend.cpp
   src/sim/backend_factory.cpp
   src/sim/comm.cpp
+  src/sim/gather_state.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp
   src/sim/progress.cpp

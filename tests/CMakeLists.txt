@@ -69,5 +69,11 @@ if(DEBIAN_PYTHON3)
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_ensemble
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/ensemble_over_ranks.cmake)
     set_tests_properties(mpi_ensemble_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
+    add_test(NAME mpi_files_over_ranks
+             COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
+                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_files
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/files_over_ranks.cmake)
+    set_tests_properties(mpi_files_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
   endif()
 endif()

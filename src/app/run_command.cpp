@@ -14,6 +14,7 @@
 #include "model/timestep_analysis.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/decomposition.hpp"
+#include "sim/gather_state.hpp"
 #include "sim/progress.hpp"
 #include "sim/replica_run.hpp"
 
@@ -29,9 +30,12 @@ void print_row(const ReplicaResult& r) {
     if (r.reason == EndReason::Clogged)
         fmt::print("replica {}: avalanche size s = {} (clogged {:.4f} s after opening)\n",
                    r.replica, r.avalanche_size, r.clog_time);
+    else if (r.censored)
+        fmt::print("replica {}: {} after {} particles out (censored)\n", r.replica,
+                   end_reason_name(r.reason), r.avalanche_size);
     else
-        fmt::print("replica {}: {} after {} particles out{}\n", r.replica,
-                   end_reason_name(r.reason), r.avalanche_size, r.censored ? " (censored)" : "");
+        fmt::print("replica {}: stages done, {} particles in the funnel\n", r.replica,
+                   r.particles_remaining);
 }
 
 /// `--replicas R`: replicas K..K+R-1 of the scene's seed through a replica pool. Over several
@@ -94,10 +98,7 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
 /// (from totals over the ranks).
 int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& features,
                    const SimParams& params, BackendKind kind, const std::string& out,
-                   const Comm& comm) {
-    if (o.checkpoint_every > 0 || !o.restart.empty() || scene.snapshot_every > 0)
-        throw RunError("checkpoints, restarts and snapshots of a run over several ranks are not "
-                       "gathered yet; run without them (or on one rank)");
+                   const std::string& checkpoint_path, const Comm& comm) {
     OwnershipMap map = default_slab_map(params, comm.size());
     if (scene.decomposition_graph)
         map = make_graph_map(map.grid, std::vector<double>(map.grid.cells(), 1.0), comm.size());
@@ -105,11 +106,37 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
                        make_decomposed_backend(kind, features, params, comm, map,
                                                static_cast<int>(scene.rebalance_every)),
                        0, comm);
+    if (!o.restart.empty()) {  // every rank reads the whole state; each keeps what it owns
+        const Checkpoint ck = read_checkpoint(o.restart, scene);
+        replica.restore(ck.stage, ck.state);
+        if (comm.rank() == 0)
+            fmt::print(stderr, "restarted from {} at step {} ({} stage)\n", o.restart,
+                       ck.stage.counters.step, stage_name(ck.stage.stage));
+    }
     const bool writer = comm.rank() == 0;
     std::unique_ptr<ResultsFile> results;
-    if (writer) results = std::make_unique<ResultsFile>(out, scene, features, /*reopen=*/false);
+    std::unique_ptr<SnapshotWriter> snapshots;
+    if (writer) {
+        results = std::make_unique<ResultsFile>(out, scene, features, /*reopen=*/!o.restart.empty());
+        snapshots = std::make_unique<SnapshotWriter>(*results);
+    }
     ProgressLine progress(scene, !o.quiet && writer);
     RunHooks hooks;
+    // snapshots and checkpoints hold the whole scene in id order, gathered to rank 0: the
+    // files do not depend on the rank count
+    hooks.on_snapshot = [&](const StageState& s, const Backend& b) {
+        SimState mine;
+        b.store(mine);
+        const SimState all = gather_state(comm, mine);
+        if (writer) snapshots->write(all.particles, s.counters.step, s.counters.step * scene.time_step);
+    };
+    hooks.on_checkpoint = [&](const StageState& s, const Backend& b) {
+        if (o.checkpoint_every <= 0 || s.counters.step % o.checkpoint_every != 0) return;
+        SimState mine;
+        b.store(mine);
+        const SimState all = gather_state(comm, mine);
+        if (writer) write_checkpoint(checkpoint_path, scene, s, all);
+    };
     hooks.on_check = [&](const StageState& s, const Observation& local) {
         Observation total = local;  // every rank calls this at the same step
         total.active = comm.sum(local.active);
@@ -118,7 +145,16 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         total.max_speed = comm.max(local.max_speed);
         if (writer) progress.update(s, total);
     };
-    const ReplicaResult r = replica.run(hooks);
+    ReplicaResult r;
+    try {
+        r = replica.run(hooks);
+    } catch (const UnstableRun&) {
+        progress.finish();
+        hooks.on_snapshot(replica.stage(), replica.backend());  // every rank stops at the same step
+        if (writer)
+            fmt::print(stderr, "the failing state is snapshot {} in {}\n", replica.stage().counters.step, out);
+        throw;
+    }
     progress.finish();
     if (writer) {
         results->append(r);
@@ -163,7 +199,8 @@ int run_command(const RunOptions& o) {
     if (kind == BackendKind::Cuda && comm.size() > 1) select_gpu_of_rank(comm.rank());
     if (o.replicas > 1 || o.first_replica > 0)
         return run_replicas(o, scene, features, kind, out, comm);
-    if (comm.size() > 1) return run_decomposed(o, scene, features, params, kind, out, comm);
+    if (comm.size() > 1)
+        return run_decomposed(o, scene, features, params, kind, out, checkpoint_path, comm);
     ReplicaRun replica(scene, make_backend(kind, features, params));
     if (!o.restart.empty()) {
         const Checkpoint ck = read_checkpoint(o.restart, scene);

@@ -12,24 +12,9 @@
 #include "mpi/halo_plan.hpp"
 #include "sim/decomposition.hpp"
 #include "sim/local_state.hpp"
+#include "sim/particle_record.hpp"
 
 namespace hopper {
-
-/// Everything an owned particle carries when it changes rank (its row entries travel apart).
-struct MigrantRecord {
-    int64_t id;
-    Vec3 x, v, f, w, t;
-    Vec3 wall[kWallSlots];
-    Real radius, mass;
-    uint8_t active, exited;
-    int32_t row_length;
-};
-
-/// One entry of a migrating particle's contact row: the partner and the pair's history.
-struct RowEntry {
-    int64_t partner_id;
-    Vec3 history;
-};
 
 /// A ghost: what the force loop reads of another rank's particle.
 struct GhostRecord {
@@ -94,7 +79,7 @@ public:
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (!p.active[i]) continue;
             const int dest = m_map.owner_of(p.position[i]);
-            MigrantRecord r = pack(p, i);
+            MigrantRecord r = pack_particle(p, i, FS::kFriction);
             r.row_length = 0;
             if (state.rows.rows() > i) {
                 for (int64_t k = state.rows.row_start[i]; k < state.rows.row_start[i + 1]; ++k) {
@@ -127,24 +112,6 @@ private:
     using Clock = std::chrono::steady_clock;
     static double since(Clock::time_point t0) {
         return std::chrono::duration<double>(Clock::now() - t0).count();
-    }
-
-    MigrantRecord pack(const ParticleStore& p, std::size_t i) const {
-        MigrantRecord r{};
-        r.id = p.id[i];
-        r.x = p.position[i];
-        r.v = p.velocity[i];
-        r.f = p.force[i];
-        r.radius = p.radius[i];
-        r.mass = p.mass[i];
-        r.active = p.active[i];
-        r.exited = p.exited[i];
-        if constexpr (FS::kFriction) {
-            r.w = p.omega[i];
-            r.t = p.torque[i];
-            for (int s = 0; s < kWallSlots; ++s) r.wall[s] = p.wall_history[i * kWallSlots + s];
-        }
-        return r;
     }
 
     void step(StepCounters& c) {
@@ -202,7 +169,7 @@ private:
         std::vector<std::vector<RowEntry>> out_rows(R);
         for (std::size_t i = 0; i < p.size(); ++i) {
             const int dest = m_map.owner_of(p.position[i]);
-            MigrantRecord r = pack(p, i);
+            MigrantRecord r = pack_particle(p, i, FS::kFriction);
             r.row_length = static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i]);
             for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k)
                 out_rows[dest].push_back({rows.partner_id[k], FS::kFriction ? rows.history[k] : Vec3{}});
@@ -292,14 +259,7 @@ private:
             const bool take_owned = b == ghosts.size() || (a < order.size() && mine[order[a]].id < ghosts[b].g.id);
             if (take_owned) {
                 const MigrantRecord& m = mine[order[a]];
-                p.append(m.id, m.x, m.v, m.w, m.radius, m.mass, Vec3{});
-                p.force.back() = m.f;
-                p.active.back() = m.active;
-                p.exited.back() = m.exited;
-                if constexpr (FS::kFriction) {
-                    p.torque.back() = m.t;
-                    for (int s = 0; s < kWallSlots; ++s) p.wall_history[(p.size() - 1) * kWallSlots + s] = m.wall[s];
-                }
+                append_particle(p, m);
                 for (int64_t k = first[order[a]]; k < first[order[a] + 1]; ++k) {
                     old.partner.push_back(-1);
                     old.partner_id.push_back(entries[k].partner_id);
