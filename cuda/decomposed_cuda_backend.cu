@@ -46,16 +46,18 @@ public:
 
     FirstHalfStep first_half(LocalState&) { return m_engine->first_half_step(); }
 
-    std::vector<GhostUpdate> pack(const LocalState& s, int rank) {
+    using Update = GhostUpdate<FS::kFriction>;
+
+    std::vector<Update> pack(const LocalState& s, int rank) {
         const std::size_t n = s.send[rank].size();
         if (n == 0) return {};
         m_engine->pack_ghosts(m_send[rank].data(), static_cast<int64_t>(n), m_updates.data());
         m_updates.download(m_staging.data(), n, 0, stream());
         m_engine->synchronize();
-        return std::vector<GhostUpdate>(m_staging.data(), m_staging.data() + n);
+        return std::vector<Update>(m_staging.data(), m_staging.data() + n);
     }
 
-    void unpack(LocalState&, int rank, const std::vector<GhostUpdate>& u) {
+    void unpack(LocalState&, int rank, const std::vector<Update>& u) {
         if (u.empty()) return;
         std::copy(u.begin(), u.end(), m_staging.data());
         m_updates.upload(m_staging.data(), u.size(), 0, stream());
@@ -92,8 +94,8 @@ private:
     SimParams m_params;
     std::unique_ptr<cuda::DeviceEngine<FS>> m_engine;
     std::vector<cuda::DeviceBuffer<int32_t>> m_send, m_ghosts;  ///< device indices per rank
-    cuda::DeviceBuffer<GhostUpdate> m_updates;
-    cuda::PinnedBuffer<GhostUpdate> m_staging;
+    cuda::DeviceBuffer<Update> m_updates;
+    cuda::PinnedBuffer<Update> m_staging;
     std::vector<int32_t> m_ids;
 };
 

@@ -268,24 +268,29 @@ __global__ void build_rows(V d) {
 }
 
 /// Decomposition: the listed particles' refresh for another rank (present = state kActive).
-template <class V>
-__global__ void pack_ghosts(V d, const int32_t* idx, int64_t count, GhostUpdate* out) {
+template <class FS, class V>
+__global__ void pack_ghosts(V d, const int32_t* idx, int64_t count, GhostUpdate<FS::kFriction>* out) {
     const int64_t k = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     if (k >= count) return;
     const int32_t i = idx[k];
-    out[k] = {d.x[i], d.v[i], d.w ? d.w[i] : Vec3{}, static_cast<uint8_t>(d.state[i] == kActive)};
+    GhostUpdate<FS::kFriction> u;
+    u.x = d.x[i];
+    u.v = d.v[i];
+    if constexpr (FS::kFriction) u.w = d.w[i];
+    u.active = d.state[i] == kActive;
+    out[k] = u;
 }
 
 /// Decomposition: another rank's refresh written into its ghosts here.
-template <class V>
-__global__ void unpack_ghosts(V d, const int32_t* idx, int64_t count, const GhostUpdate* in) {
+template <class FS, class V>
+__global__ void unpack_ghosts(V d, const int32_t* idx, int64_t count, const GhostUpdate<FS::kFriction>* in) {
     const int64_t k = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     if (k >= count) return;
     const int32_t i = idx[k];
-    const GhostUpdate u = in[k];
+    const GhostUpdate<FS::kFriction> u = in[k];
     d.x[i] = u.x;
     d.v[i] = u.v;
-    if (d.w) d.w[i] = u.w;
+    if constexpr (FS::kFriction) d.w[i] = u.w;
     d.state[i] = u.active ? kGhost : kOut;
 }
 
@@ -793,16 +798,16 @@ void DeviceEngine<FS>::second_half_step() {
 }
 
 template <class FS>
-void DeviceEngine<FS>::pack_ghosts(const int32_t* idx, int64_t count, GhostUpdate* out) {
+void DeviceEngine<FS>::pack_ghosts(const int32_t* idx, int64_t count, Update* out) {
     if (count == 0) return;
-    kernels::pack_ghosts<<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, out);
+    kernels::pack_ghosts<FS><<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, out);
     HOPPER_CUDA_LAUNCHED();
 }
 
 template <class FS>
-void DeviceEngine<FS>::unpack_ghosts(const int32_t* idx, int64_t count, const GhostUpdate* in) {
+void DeviceEngine<FS>::unpack_ghosts(const int32_t* idx, int64_t count, const Update* in) {
     if (count == 0) return;
-    kernels::unpack_ghosts<<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, in);
+    kernels::unpack_ghosts<FS><<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, in);
     HOPPER_CUDA_LAUNCHED();
 }
 

@@ -81,9 +81,10 @@ public:
     /// Forces and the second half kick.
     void second_half_step();
     /// out[k] = the refresh of particle idx[k] (device arrays).
-    void pack_ghosts(const int32_t* idx, int64_t count, GhostUpdate* out);
+    using Update = GhostUpdate<FS::kFriction>;
+    void pack_ghosts(const int32_t* idx, int64_t count, Update* out);
     /// Ghost idx[k] takes in[k] (device arrays).
-    void unpack_ghosts(const int32_t* idx, int64_t count, const GhostUpdate* in);
+    void unpack_ghosts(const int32_t* idx, int64_t count, const Update* in);
     /// Bytes of device memory held.
     std::size_t device_bytes() const;
 

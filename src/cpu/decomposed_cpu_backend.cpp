@@ -17,16 +17,21 @@ public:
         return kick_drift<FS>(m_params, s.p, s.reference, s.owned.data());
     }
 
-    std::vector<GhostUpdate> pack(const LocalState& s, int rank) const {
-        std::vector<GhostUpdate> u;
-        u.reserve(s.send[rank].size());
-        for (int32_t i : s.send[rank])
-            u.push_back({s.p.position[i], s.p.velocity[i], FS::kFriction ? s.p.omega[i] : Vec3{},
-                         s.p.active[i]});
-        return u;
+    using Update = GhostUpdate<FS::kFriction>;
+
+    std::vector<Update> pack(const LocalState& s, int rank) const {
+        std::vector<Update> out(s.send[rank].size());
+        for (std::size_t k = 0; k < out.size(); ++k) {
+            const int32_t i = s.send[rank][k];
+            out[k].x = s.p.position[i];
+            out[k].v = s.p.velocity[i];
+            if constexpr (FS::kFriction) out[k].w = s.p.omega[i];
+            out[k].active = s.p.active[i];
+        }
+        return out;
     }
 
-    void unpack(LocalState& s, int rank, const std::vector<GhostUpdate>& u) {
+    void unpack(LocalState& s, int rank, const std::vector<Update>& u) {
         for (std::size_t k = 0; k < u.size(); ++k) {
             const int32_t i = s.ghost_slots[rank][k];
             s.p.position[i] = u[k].x;

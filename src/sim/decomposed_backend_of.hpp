@@ -301,7 +301,7 @@ private:
         std::vector<std::vector<char>> send(R);
         for (int r = 0; r < R; ++r) send[r] = to_bytes(m_engine.pack(m_state, r));
         const auto got = m_comm.exchange(send);
-        for (int r = 0; r < R; ++r) m_engine.unpack(m_state, r, from_bytes<GhostUpdate>(got[r]));
+        for (int r = 0; r < R; ++r) m_engine.unpack(m_state, r, from_bytes<GhostUpdate<FS::kFriction>>(got[r]));
     }
 
     std::string m_name;

@@ -13,9 +13,16 @@ struct FirstHalfStep {
     Real max_disp2 = 0;    ///< largest squared displacement since the last rebuild
 };
 
-/// The per-step refresh of a ghost (the rest does not change between rebuilds).
+/// The per-step refresh of a ghost (the rest does not change between rebuilds): position,
+/// velocity and flag, and the spin only where the feature set has rotation.
+template <bool kSpin>
 struct GhostUpdate {
     Vec3 x, v, w;
+    uint8_t active;
+};
+template <>
+struct GhostUpdate<false> {
+    Vec3 x, v;
     uint8_t active;
 };
 
