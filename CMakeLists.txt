@@ -100,6 +100,8 @@ add_library(hopper_core STATIC
   src/sim/backend_factory.cpp
   src/sim/comm.cpp
   src/sim/gather_state.cpp
+  src/study/study.cpp
+  src/io/study_file.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp
   src/sim/progress.cpp
@@ -110,6 +112,7 @@ add_library(hopper_core STATIC
   src/app/run_command.cpp
   src/app/info_command.cpp
   src/app/bench_command.cpp
+  src/app/study_command.cpp
   mpi/ownership_map.cpp
   mpi/halo_plan.cpp
 )

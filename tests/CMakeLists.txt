@@ -27,7 +27,8 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_rng.cpp
   unit/test_contact_rows.cpp
   unit/test_ownership_map.cpp
-  unit/test_scene.cpp)
+  unit/test_scene.cpp
+  unit/test_study.cpp)
 hopper_test(validation_tests LABEL validation SOURCES
   validation/test_impacts.cpp
   validation/test_energy.cpp
@@ -50,6 +51,12 @@ if(DEBIAN_PYTHON3)
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/xdmf_test
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/xdmf_sidecar.cmake)
   set_tests_properties(xdmf_sidecar_opens PROPERTIES LABELS e2e)
+  # the smoke study end to end, killed with SIGKILL and resumed
+  add_test(NAME study_smoke_resume
+           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py
+                   $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}/input/studies/smoke.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/study_resume)
+  set_tests_properties(study_smoke_resume PROPERTIES LABELS e2e)
   # replicas dealt out over 2 MPI ranks (each its own pool) give the 1-rank rows
   if(HOPPER_WITH_MPI)
     add_executable(mpi_tests mpi/test_halo_exchange.cpp mpi/test_decomposed_run.cpp)

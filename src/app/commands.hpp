@@ -34,6 +34,17 @@ struct BenchOptions {
 };
 int bench_command(const BenchOptions& options);
 
+struct StudyOptions {
+    std::string study;
+    std::string out;              ///< results file; default: <study stem>.h5
+    std::string backend = "cpu";  ///< cpu | cuda
+    int pool_size = 0;            ///< replicas advanced at once on the GPU (0: up to 1024)
+    int threads = 0;
+    double progress_every = 30;   ///< seconds between progress reports
+    bool quiet = false;
+};
+int study_command(const StudyOptions& options);
+
 /// Sets the OpenMP thread count (0 keeps the default).
 void set_threads(int threads);
 

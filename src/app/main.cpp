@@ -64,11 +64,30 @@ int main(int argc, char** argv) {
                           "settled pile to start from (made by pouring the scene once and kept "
                           "for later runs); default <scene name>.pile.h5");
 
+    StudyOptions study;
+    CLI::App* study_cmd = app.add_subcommand(
+        "study", "run a study: every configuration of a sweep, many replicas each, into one "
+                 "resumable results file (started again, it continues where it stopped)");
+    study_cmd->add_option("study", study.study, "study file (YAML, see input/STUDY_SCHEMA.md)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    study_cmd->add_option("--out,-o", study.out, "results file (HDF5); default <study name>.h5");
+    study_cmd->add_option("--backend,-b", study.backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+    study_cmd->add_option("--pool-size", study.pool_size,
+                          "replicas advanced at once on the GPU (default: up to 1024)")
+        ->check(CLI::NonNegativeNumber);
+    study_cmd->add_option("--threads,-t", study.threads, "CPU threads (default: all cores)")
+        ->check(CLI::NonNegativeNumber);
+    study_cmd->add_option("--progress-every", study.progress_every, "seconds between progress reports")
+        ->check(CLI::PositiveNumber);
+    study_cmd->add_flag("--quiet,-q", study.quiet, "no progress reports");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run_cmd) return run_command(run);
         if (*info_cmd) return info_command(info_scene);
         if (*bench_cmd) return bench_command(bench);
+        if (*study_cmd) return study_command(study);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return kExitScene;

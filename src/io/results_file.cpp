@@ -11,6 +11,7 @@ namespace {
 
 /// The on-disk row layout (fixed-width fields, read back by name).
 struct ResultRecord {
+    int32_t configuration;
     uint64_t seed;
     int64_t replica;
     int64_t avalanche_size;
@@ -38,6 +39,7 @@ H5Handle record_type() {
     H5Handle reason = end_reason_type();
 #define HOPPER_FIELD(name, type) \
     h5_check(H5Tinsert(t, #name, offsetof(ResultRecord, name), type), #name)
+    HOPPER_FIELD(configuration, H5T_NATIVE_INT32);
     HOPPER_FIELD(seed, H5T_NATIVE_UINT64);
     HOPPER_FIELD(replica, H5T_NATIVE_INT64);
     HOPPER_FIELD(avalanche_size, H5T_NATIVE_INT64);
@@ -56,6 +58,67 @@ H5Handle record_type() {
 }
 
 }  // namespace
+
+void create_results_table(hid_t file) {
+    const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 64;
+    H5Handle space(H5Screate_simple(1, &zero, &unlimited));
+    H5Handle props(H5Pcreate(H5P_DATASET_CREATE));
+    h5_check(H5Pset_chunk(props, 1, &chunk), "chunk");
+    H5Handle type = record_type();
+    H5Handle set(H5Dcreate2(file, "results", type, space, H5P_DEFAULT, props, H5P_DEFAULT), "results");
+}
+
+void append_results(hid_t file, const std::vector<ReplicaResult>& rows) {
+    if (rows.empty()) return;
+    std::vector<ResultRecord> recs;
+    for (const ReplicaResult& r : rows)
+        recs.push_back({r.configuration, r.seed, r.replica, r.avalanche_size, r.clog_time,
+                        uint8_t(r.censored), int32_t(r.reason), r.pour_time, r.settle_time,
+                        r.discharge_time, uint8_t(r.settled), r.particles_remaining, r.steps,
+                        r.wall_seconds});
+    H5Handle set(H5Dopen2(file, "results", H5P_DEFAULT), "results");
+    H5Handle old_space(H5Dget_space(set));
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(old_space, &n, nullptr);
+    const hsize_t count = recs.size(), grown = n + count;
+    h5_check(H5Dset_extent(set, &grown), "extend results");
+    H5Handle space(H5Dget_space(set));
+    h5_check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &n, nullptr, &count, nullptr), "select");
+    H5Handle mem(H5Screate_simple(1, &count, nullptr));
+    H5Handle type = record_type();
+    h5_check(H5Dwrite(set, type, mem, space, H5P_DEFAULT, recs.data()), "write result rows");
+    h5_check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+}
+
+std::vector<ReplicaResult> read_results(hid_t file) {
+    H5Handle set(H5Dopen2(file, "results", H5P_DEFAULT), "results");
+    H5Handle space(H5Dget_space(set));
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(space, &n, nullptr);
+    std::vector<ResultRecord> recs(n);
+    H5Handle type = record_type();
+    if (n > 0) h5_check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs.data()), "read rows");
+    std::vector<ReplicaResult> out;
+    for (const auto& c : recs) {
+        ReplicaResult r;
+        r.configuration = c.configuration;
+        r.seed = c.seed;
+        r.replica = c.replica;
+        r.avalanche_size = c.avalanche_size;
+        r.clog_time = c.clog_time;
+        r.censored = c.censored;
+        r.reason = static_cast<EndReason>(c.end_reason);
+        r.pour_time = c.pour_time;
+        r.settle_time = c.settle_time;
+        r.discharge_time = c.discharge_time;
+        r.settled = c.settled;
+        r.particles_remaining = c.particles_remaining;
+        r.steps = c.steps;
+        r.wall_seconds = c.wall_seconds;
+        out.push_back(r);
+    }
+    return out;
+}
 
 ResultsFile::ResultsFile(const std::string& path, const SceneDesc& scene, const Features& features,
                          bool reopen)
@@ -77,61 +140,15 @@ ResultsFile::ResultsFile(const std::string& path, const SceneDesc& scene, const 
     h5_write_string_attribute(m_file, "scene_path", scene.path);
     h5_write_string_attribute(m_file, "features", features.describe());
     h5_write_string_attribute(m_file, "program", "hopper " HOPPER_VERSION);
-    const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 64;
-    H5Handle space(H5Screate_simple(1, &zero, &unlimited));
-    H5Handle props(H5Pcreate(H5P_DATASET_CREATE));
-    h5_check(H5Pset_chunk(props, 1, &chunk), "chunk");
-    H5Handle type = record_type();
-    H5Handle set(H5Dcreate2(m_file, "results", type, space, H5P_DEFAULT, props, H5P_DEFAULT), "results");
+    create_results_table(m_file);
     h5_check(H5Fflush(m_file, H5F_SCOPE_GLOBAL), "flush");
 }
 
-void ResultsFile::append(const ReplicaResult& r) {
-    ResultRecord rec{r.seed, r.replica, r.avalanche_size, r.clog_time, uint8_t(r.censored),
-                     int32_t(r.reason), r.pour_time, r.settle_time, r.discharge_time,
-                     uint8_t(r.settled), r.particles_remaining, r.steps, r.wall_seconds};
-    H5Handle set(H5Dopen2(m_file, "results", H5P_DEFAULT), "results");
-    H5Handle old_space(H5Dget_space(set));
-    hsize_t n = 0;
-    H5Sget_simple_extent_dims(old_space, &n, nullptr);
-    const hsize_t grown = n + 1, one = 1;
-    h5_check(H5Dset_extent(set, &grown), "extend results");
-    H5Handle space(H5Dget_space(set));
-    h5_check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &n, nullptr, &one, nullptr), "select");
-    H5Handle mem(H5Screate_simple(1, &one, nullptr));
-    H5Handle type = record_type();
-    h5_check(H5Dwrite(set, type, mem, space, H5P_DEFAULT, &rec), "write result row");
-    h5_check(H5Fflush(m_file, H5F_SCOPE_GLOBAL), "flush");
-}
+void ResultsFile::append(const ReplicaResult& r) { append_results(m_file, {r}); }
 
 std::vector<ReplicaResult> ResultsFile::read_rows(const std::string& path) {
     H5Handle file = h5_open_file(path, false);
-    H5Handle set(H5Dopen2(file, "results", H5P_DEFAULT), "results");
-    H5Handle space(H5Dget_space(set));
-    hsize_t n = 0;
-    H5Sget_simple_extent_dims(space, &n, nullptr);
-    std::vector<ResultRecord> recs(n);
-    H5Handle type = record_type();
-    if (n > 0) h5_check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs.data()), "read rows");
-    std::vector<ReplicaResult> out;
-    for (const auto& c : recs) {
-        ReplicaResult r;
-        r.seed = c.seed;
-        r.replica = c.replica;
-        r.avalanche_size = c.avalanche_size;
-        r.clog_time = c.clog_time;
-        r.censored = c.censored;
-        r.reason = static_cast<EndReason>(c.end_reason);
-        r.pour_time = c.pour_time;
-        r.settle_time = c.settle_time;
-        r.discharge_time = c.discharge_time;
-        r.settled = c.settled;
-        r.particles_remaining = c.particles_remaining;
-        r.steps = c.steps;
-        r.wall_seconds = c.wall_seconds;
-        out.push_back(r);
-    }
-    return out;
+    return read_results(file);
 }
 
 }  // namespace hopper

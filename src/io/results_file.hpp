@@ -30,4 +30,10 @@ private:
     H5Handle m_file;
 };
 
+/// The /results table (the row layout of ResultsFile) in any open HDF5 file: created empty,
+/// rows appended (and flushed), rows read back. The study file uses the same layout.
+void create_results_table(hid_t file);
+void append_results(hid_t file, const std::vector<ReplicaResult>& rows);
+std::vector<ReplicaResult> read_results(hid_t file);
+
 }  // namespace hopper

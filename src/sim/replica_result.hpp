@@ -23,6 +23,7 @@ const char* end_reason_name(EndReason r);
 
 /// One row of the results table.
 struct ReplicaResult {
+    int32_t configuration = 0;     ///< index of the configuration in a study (0 for a run)
     uint64_t seed = 0;
     int64_t replica = 0;
     int64_t avalanche_size = -1;   ///< particles out between opening and the first clog

@@ -1,0 +1,133 @@
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "io/study_file.hpp"
+#include "sim/backend_factory.hpp"
+#include "study/study.hpp"
+
+namespace hopper {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Per configuration: replicas done / total, replicas per hour in this session, ETA, the mean
+/// avalanche size of the clogged replicas with its standard error, and the censored count.
+class StudyProgress {
+public:
+    StudyProgress(const StudyDesc& st, const std::vector<ReplicaResult>& known)
+        : m_study(st), m_start(Clock::now()), m_known_at_start(known.size()) {}
+
+    void report(const std::vector<ReplicaResult>& rows) const {
+        const double hours = std::chrono::duration<double>(Clock::now() - m_start).count() / 3600;
+        const double new_rows = static_cast<double>(rows.size() - m_known_at_start);
+        const double rate = hours > 0 ? new_rows / hours : 0;  // replicas per hour, whole study
+        struct Sums {
+            int64_t done = 0, censored = 0, clogged = 0;
+            double s = 0, s2 = 0;
+        };
+        std::map<int, Sums> per;
+        for (const ReplicaResult& r : rows) {
+            Sums& x = per[r.configuration];
+            ++x.done;
+            if (r.censored) {
+                ++x.censored;
+            } else {
+                ++x.clogged;
+                x.s += static_cast<double>(r.avalanche_size);
+                x.s2 += static_cast<double>(r.avalanche_size) * r.avalanche_size;
+            }
+        }
+        const int64_t total = m_study.replicas * static_cast<int64_t>(m_study.configurations.size());
+        const int64_t left = total - static_cast<int64_t>(rows.size());
+        fmt::print(stderr, "study {}: {} of {} replicas, {:.0f} replicas/hour, ETA {}\n",
+                   m_study.path, rows.size(), total, rate,
+                   rate > 0 ? fmt::format("{:.2f} h", left / rate) : std::string("-"));
+        for (const StudyConfiguration& c : m_study.configurations) {
+            const Sums& x = per[c.index];
+            std::string mean = "-";
+            if (x.clogged > 1) {
+                const double m = x.s / x.clogged;
+                const double var = (x.s2 - x.clogged * m * m) / (x.clogged - 1);
+                mean = fmt::format("{:.2f} +- {:.2f}", m, std::sqrt(std::max(var, 0.0) / x.clogged));
+            }
+            fmt::print(stderr, "  [{}] {}: {} / {}, <s> = {} ({} censored)\n", c.index, c.label,
+                       x.done, m_study.replicas, mean, x.censored);
+        }
+    }
+
+private:
+    const StudyDesc& m_study;
+    Clock::time_point m_start;
+    std::size_t m_known_at_start;
+};
+
+}  // namespace
+
+int study_command(const StudyOptions& o) {
+    set_threads(o.threads);
+    const StudyDesc st = load_study(o.study);
+    const std::string out =
+        o.out.empty() ? std::filesystem::path(o.study).stem().string() + ".h5" : o.out;
+    const Comm& comm = world_comm();
+    const BackendKind kind = parse_backend(o.backend);
+    if (kind == BackendKind::Cuda && cuda_device_count() == 0)
+        throw RunError("--backend cuda: no CUDA device is visible (check nvidia-smi)");
+    if (kind == BackendKind::Cuda && comm.size() > 1) select_gpu_of_rank(comm.rank());
+    const bool writer = comm.rank() == 0;
+    StudyFile file(out, st, comm.rank(), writer);
+    StudyProgress progress(st, file.rows());
+    if (writer && !file.rows().empty())
+        fmt::print(stderr, "resuming {}: {} replicas already done\n", out, file.rows().size());
+
+    // the replicas not done yet, dealt out to the ranks by index; every rank sees the same list
+    std::map<std::string, std::vector<ReplicaJob>> groups;  // by replica pool
+    std::vector<std::string> group_order;
+    std::map<const SceneDesc*, int> config_of;
+    int64_t index = 0;
+    for (const StudyConfiguration& c : st.configurations) {
+        config_of[&c.scene] = c.index;
+        for (int64_t r = 0; r < st.replicas; ++r) {
+            if (file.done(c.index, r)) continue;
+            if (index++ % comm.size() != comm.rank()) continue;
+            const std::string key = pool_key(c.scene);
+            if (!groups.count(key)) group_order.push_back(key);
+            groups[key].push_back({&c.scene, static_cast<uint32_t>(r)});
+        }
+    }
+    auto last_report = Clock::now();
+    for (const std::string& key : group_order) {
+        const std::vector<ReplicaJob>& jobs = groups[key];
+        const int slots = kind == BackendKind::Cpu ? 1
+                          : o.pool_size > 0        ? std::min<int>(o.pool_size, jobs.size())
+                                                   : std::min<int>(jobs.size(), 1024);
+        auto pool = make_replica_pool(kind, *jobs.front().scene, std::max(1, slots));
+        pool->run(jobs, [&](const ReplicaJob& job, const ReplicaResult& result) {
+            ReplicaResult r = result;
+            r.configuration = config_of.at(job.scene);
+            file.append(r);
+            const std::chrono::duration<double> since = Clock::now() - last_report;
+            if (writer && !o.quiet && since.count() >= o.progress_every) {
+                progress.report(file.rows());
+                last_report = Clock::now();
+            }
+        });
+    }
+    if (!writer) file.finish();
+    comm.barrier();  // every rank's journal is complete
+    if (writer) {
+        file.finish();
+        if (!o.quiet) progress.report(file.rows());
+        fmt::print("study done: {} configurations x {} replicas; results in {}\n",
+                   st.configurations.size(), st.replicas, out);
+    }
+    return kExitOk;
+}
+
+}  // namespace hopper

@@ -1,0 +1,199 @@
+#include "io/study_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/hdf5_handle.hpp"
+#include "io/results_file.hpp"
+
+namespace hopper {
+
+namespace {
+
+/// FNV-1a, 64 bits: the journal's record checksum and study fingerprint.
+uint64_t fnv1a(const void* data, std::size_t n, uint64_t h = 1469598103934665603ull) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
+/// A journal record: the row, the study it belongs to and a checksum of both.
+struct JournalRecord {
+    ReplicaResult row;
+    uint64_t study_hash;
+    uint64_t checksum;
+};
+
+uint64_t record_checksum(const JournalRecord& r) {
+    return fnv1a(&r.row, sizeof r.row, fnv1a(&r.study_hash, sizeof r.study_hash));
+}
+
+std::string journal_path(const std::string& path, int rank) {
+    return path + ".rank" + std::to_string(rank) + ".journal";
+}
+
+/// Journals of every rank count that ever ran this study (`<path>.rank<k>.journal`).
+std::vector<std::string> journals_of(const std::string& path) {
+    namespace fs = std::filesystem;
+    const fs::path p(path);
+    const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+    const std::string prefix = p.filename().string() + ".rank";
+    std::vector<std::string> out;
+    if (!fs::exists(dir)) return out;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind(prefix, 0) == 0 && name.size() > 8 && name.substr(name.size() - 8) == ".journal")
+            out.push_back(e.path().string());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+void write_configurations(hid_t file, const StudyDesc& st) {
+    struct Row {
+        int32_t index;
+        double orifice_diameter, cone_angle;
+        int64_t particles;
+        double clog_window, time_limit, diameter;
+    };
+    H5Handle t(H5Tcreate(H5T_COMPOUND, sizeof(Row)));
+#define HOPPER_FIELD(name, type) h5_check(H5Tinsert(t, #name, offsetof(Row, name), type), #name)
+    HOPPER_FIELD(index, H5T_NATIVE_INT32);
+    HOPPER_FIELD(orifice_diameter, H5T_NATIVE_DOUBLE);
+    HOPPER_FIELD(cone_angle, H5T_NATIVE_DOUBLE);
+    HOPPER_FIELD(particles, H5T_NATIVE_INT64);
+    HOPPER_FIELD(clog_window, H5T_NATIVE_DOUBLE);
+    HOPPER_FIELD(time_limit, H5T_NATIVE_DOUBLE);
+    HOPPER_FIELD(diameter, H5T_NATIVE_DOUBLE);
+#undef HOPPER_FIELD
+    std::vector<Row> rows;
+    for (const StudyConfiguration& c : st.configurations)
+        rows.push_back({c.index, c.scene.orifice_diameter, c.scene.cone_angle_deg, c.scene.count,
+                        c.scene.clog_window, c.scene.discharge_time_limit, c.scene.diameter});
+    const hsize_t n = rows.size();
+    H5Handle space(H5Screate_simple(1, &n, nullptr));
+    H5Handle set(H5Dcreate2(file, "configurations", t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 "configurations");
+    h5_check(H5Dwrite(set, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), "write configurations");
+    h5_write_string_attribute(set, "units", "orifice_diameter, diameter [m]; cone_angle [deg]; "
+                                            "clog_window, time_limit [s]");
+    H5Handle scenes = h5_open_or_create_group(file, "scenes");
+    for (const StudyConfiguration& c : st.configurations) {
+        H5Handle g = h5_open_or_create_group(scenes, std::to_string(c.index));
+        h5_write_string_attribute(g, "label", c.label);
+        h5_write_string_attribute(g, "scene_text", c.scene.text);
+    }
+}
+
+}  // namespace
+
+StudyFile::StudyFile(std::string path, const StudyDesc& study, int rank, bool writer,
+                     double rewrite_every)
+    : m_path(std::move(path)), m_study(study), m_rank(rank), m_writer(writer),
+      m_rewrite_every(rewrite_every),
+      m_study_hash(fnv1a(study.text.data(), study.text.size())) {
+    read_existing();
+    read_journals();
+    m_journal = ::open(journal_path(m_path, m_rank).c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+    if (m_journal < 0) throw RunError("cannot write the journal " + journal_path(m_path, m_rank));
+    m_last_rewrite = std::chrono::steady_clock::now();
+    if (m_writer && !std::filesystem::exists(m_path)) rewrite();  // readable from the start
+}
+
+StudyFile::~StudyFile() {
+    if (m_journal >= 0) ::close(m_journal);
+}
+
+bool StudyFile::done(int configuration, int64_t replica) const {
+    return m_done.count({configuration, replica}) > 0;
+}
+
+void StudyFile::add(const ReplicaResult& row) {
+    if (m_done.insert({row.configuration, row.replica}).second) m_rows.push_back(row);
+}
+
+void StudyFile::read_existing() {
+    if (!std::filesystem::exists(m_path)) return;
+    H5Handle file = h5_open_file(m_path, false);
+    std::string stored;
+    try {
+        stored = h5_read_string_attribute(file, "study_text");
+    } catch (const RunError&) {
+        throw RunError(m_path + " is not the results file of a study; choose another --out");
+    }
+    if (stored != m_study.text)
+        throw RunError(m_path + " holds results of a different study (the study text differs); "
+                                "choose another --out, or remove it to start over");
+    for (const ReplicaResult& r : read_results(file)) add(r);
+}
+
+void StudyFile::read_journals() {
+    for (const std::string& j : journals_of(m_path)) {
+        std::ifstream in(j, std::ios::binary);
+        JournalRecord rec;
+        while (in.read(reinterpret_cast<char*>(&rec), sizeof rec)) {
+            if (rec.checksum != record_checksum(rec)) break;  // a torn last record
+            if (rec.study_hash != m_study_hash)
+                throw RunError(j + " is the journal of a different study; remove it or choose "
+                                   "another --out");
+            add(rec.row);
+        }
+    }
+}
+
+void StudyFile::append(const ReplicaResult& row) {
+    JournalRecord rec{};
+    rec.row = row;
+    rec.study_hash = m_study_hash;
+    rec.checksum = record_checksum(rec);
+    if (::write(m_journal, &rec, sizeof rec) != static_cast<ssize_t>(sizeof rec) || ::fsync(m_journal) != 0)
+        throw RunError("cannot append to the journal " + journal_path(m_path, m_rank));
+    add(row);
+    const std::chrono::duration<double> since = std::chrono::steady_clock::now() - m_last_rewrite;
+    if (m_writer && since.count() >= m_rewrite_every) {
+        read_journals();  // the other ranks' rows so far
+        rewrite();
+    }
+}
+
+void StudyFile::rewrite() {
+    std::vector<ReplicaResult> rows = m_rows;
+    std::sort(rows.begin(), rows.end(), [](const ReplicaResult& a, const ReplicaResult& b) {
+        return std::make_pair(a.configuration, a.replica) < std::make_pair(b.configuration, b.replica);
+    });
+    const std::string tmp = m_path + ".tmp";
+    {
+        H5Handle file = h5_create_file(tmp);
+        h5_write_string_attribute(file, "study_text", m_study.text);
+        h5_write_string_attribute(file, "study_path", m_study.path);
+        h5_write_string_attribute(file, "program", "hopper " HOPPER_VERSION);
+        h5_write_attribute(file, "replicas_per_configuration", m_study.replicas);
+        write_configurations(file, m_study);
+        create_results_table(file);
+        append_results(file, rows);
+    }
+    const int fd = ::open(tmp.c_str(), O_RDONLY);
+    if (fd >= 0) {
+        ::fsync(fd);
+        ::close(fd);
+    }
+    std::filesystem::rename(tmp, m_path);  // atomic: the old file or the new one
+    m_last_rewrite = std::chrono::steady_clock::now();
+}
+
+void StudyFile::finish() {
+    if (m_journal >= 0) ::close(m_journal);
+    m_journal = -1;
+    if (!m_writer) return;
+    read_journals();
+    rewrite();
+    for (const std::string& j : journals_of(m_path)) std::filesystem::remove(j);
+}
+
+}  // namespace hopper

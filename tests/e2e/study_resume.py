@@ -1,0 +1,53 @@
+"""The smoke study end to end, and resumability: run it uninterrupted; run it again into another
+file, kill -9 it once rows are in its journal and a replica is in flight, check the file is
+readable, start the same command again, and compare: the resumed file must hold the rows of
+the uninterrupted one (all fields but the wall time), and no journal may be left.
+
+    study_resume.py HOPPER STUDY WORKDIR
+"""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+
+hopper, study, work = sys.argv[1:4]
+os.makedirs(work, exist_ok=True)
+full, cut = os.path.join(work, "full.h5"), os.path.join(work, "cut.h5")
+for path in (full, cut, cut + ".rank0.journal"):
+    if os.path.exists(path):
+        os.remove(path)
+
+
+def rows(path):
+    with h5py.File(path, "r") as f:
+        r = f["results"][...]
+        return sorted(tuple(x[n] for n in r.dtype.names if n != "wall_seconds") for x in r)
+
+
+subprocess.run([hopper, "study", study, "--out", full, "--quiet", "--threads", "1"], check=True)
+reference = rows(full)
+with h5py.File(full, "r") as f:
+    expected = int(f.attrs["replicas_per_configuration"]) * len(f["configurations"])
+assert len(reference) == expected, (len(reference), expected)
+
+journal = cut + ".rank0.journal"
+p = subprocess.Popen([hopper, "study", study, "--out", cut, "--quiet", "--threads", "1"])
+deadline = time.time() + 300
+while (not os.path.exists(journal) or os.path.getsize(journal) == 0) and time.time() < deadline:
+    time.sleep(0.05)
+assert os.path.getsize(journal) > 0, "no row was journaled"
+time.sleep(1.5)  # the next replica is in flight
+p.send_signal(signal.SIGKILL)
+p.wait()
+before = rows(cut)  # readable after the kill
+assert len(before) < expected, "the study finished before it was killed; nothing was tested"
+
+subprocess.run([hopper, "study", study, "--out", cut, "--quiet", "--threads", "1"], check=True)
+after = rows(cut)
+assert after == reference, "the resumed study's rows differ from the uninterrupted run's"
+assert not os.path.exists(journal), "the journal was left behind"
+print(f"killed with {len(before)} of {expected} rows readable in the file; resumed: all "
+      f"{len(after)} rows equal to the uninterrupted run's")
