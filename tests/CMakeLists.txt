@@ -82,5 +82,11 @@ if(DEBIAN_PYTHON3)
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_files
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/files_over_ranks.cmake)
     set_tests_properties(mpi_files_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
+    add_test(NAME mpi_study_over_ranks
+             COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
+                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_study
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/study_over_ranks.cmake)
+    set_tests_properties(mpi_study_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
   endif()
 endif()

@@ -72,3 +72,20 @@ TEST(Study, BadStudiesSayWhatAndWhere) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Study, EveryStudyFileInInputLoads) {
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(HOPPER_SOURCE_DIR "/input/studies")) {
+        if (e.path().extension() != ".yaml") continue;
+        ++files;
+        EXPECT_NO_THROW({
+            const StudyDesc st = load_study(e.path().string());
+            EXPECT_GE(st.configurations.size(), 1u);
+        }) << e.path();
+    }
+    EXPECT_GE(files, 5);
+}
+
+}  // namespace
