@@ -51,6 +51,11 @@ if(DEBIAN_PYTHON3)
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/xdmf_test
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/xdmf_sidecar.cmake)
   set_tests_properties(xdmf_sidecar_opens PROPERTIES LABELS e2e)
+  # tools/report recovers known answers from synthetic results
+  add_test(NAME tools_report_recovers_known_answers
+           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_report.py
+                   ${PROJECT_SOURCE_DIR}/tools/report ${CMAKE_CURRENT_BINARY_DIR}/tools_report)
+  set_tests_properties(tools_report_recovers_known_answers PROPERTIES LABELS tools)
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py

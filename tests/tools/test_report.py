@@ -1,0 +1,92 @@
+"""tools/report on synthetic study results with known answers:
+  - five orifice sizes whose avalanche sizes are geometric, P(s) = p^s (1 - p), with means on
+    the power law <s> = A (Dc - D)^-gamma (A = 50, Dc = 5 d, gamma = 2): the report must
+    recover each p and Dc, gamma within the stated tolerances, its bootstrap intervals must
+    contain the true values, and censored rows must not count as clogs;
+  - six cone angles whose clogging probability falls as a logistic around theta_c = 78 deg
+    (width 2 deg), the rest censored: the report must recover theta_c within 1.5 deg.
+
+    test_report.py REPORT WORKDIR
+"""
+import csv
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+report, work = sys.argv[1:3]
+os.makedirs(work, exist_ok=True)
+rng = np.random.default_rng(42)
+A, DC, GAMMA = 50.0, 5.0, 2.0
+THETA_C, WIDTH = 78.0, 2.0
+d = 1e-3
+
+configs, rows = [], []
+
+
+def add_config(D, theta, N, sizes, n_censored):
+    k = len(configs)
+    configs.append((k, D * d, theta, N, 0.3, 5.0, d))
+    for r, s in enumerate(sizes):
+        rows.append((k, 1, r, int(s), 0.1, 0, 1))
+    for r in range(n_censored):
+        rows.append((k, 1, len(sizes) + r, 10 ** 6, -1.0, 1, 3))  # huge s: must not count
+
+
+D_values = [3.0, 3.25, 3.5, 3.75, 4.0]
+for D in D_values:
+    m = A * (DC - D) ** -GAMMA
+    p = m / (1 + m)
+    add_config(D, 0.0, 5000, rng.geometric(1 - p, size=20000) - 1, n_censored=50)
+thetas = [60, 70, 75, 80, 85, 88]
+for th in thetas:
+    total = 400
+    clog = rng.binomial(total, 1 / (1 + np.exp((th - THETA_C) / WIDTH)))
+    add_config(3.0, float(th), 40000, rng.geometric(1 / 21, size=clog) - 1, n_censored=total - clog)
+
+path = os.path.join(work, "synthetic.h5")
+with h5py.File(path, "w") as f:
+    f.attrs["study_text"] = "synthetic"
+    ctype = np.dtype([("index", "i4"), ("orifice_diameter", "f8"), ("cone_angle", "f8"),
+                      ("particles", "i8"), ("clog_window", "f8"), ("time_limit", "f8"), ("diameter", "f8")])
+    f["configurations"] = np.array(configs, dtype=ctype)
+    for c in configs:
+        f.create_group(f"scenes/{c[0]}").attrs["label"] = f"D = {c[1] / d:g} d, theta = {c[2]:g}"
+    rtype = np.dtype([("configuration", "i4"), ("seed", "u8"), ("replica", "i8"),
+                      ("avalanche_size", "i8"), ("clog_time", "f8"), ("censored", "u1"),
+                      ("end_reason", "i4")])
+    f["results"] = np.array(rows, dtype=rtype)
+
+out = os.path.join(work, "figures")
+subprocess.run([report, path, "--out", out, "--bootstrap", "200"], check=True)
+read = lambda name: list(csv.DictReader(open(os.path.join(out, name))))
+
+summary = read("summary.csv")
+for row, D in zip(summary[:5], D_values):
+    m = A * (DC - D) ** -GAMMA
+    p_true = m / (1 + m)
+    assert int(row["censored"]) == 50 and int(row["clogged"]) == 20000, row
+    p, lo, hi = float(row["p_escape"]), float(row["p_low"]), float(row["p_high"])
+    se = (hi - lo) / 3.92  # the 95 % interval of a normal estimate spans 3.92 standard errors
+    assert 0 < se < 0.01 and abs(p - p_true) < 3 * se, (D, p, p_true, lo, hi)
+fit = read("power_law_fit.csv")
+assert len(fit) == 1, fit
+f0 = fit[0]
+dc, gamma = float(f0["Dc_over_d"]), float(f0["gamma"])
+assert abs(dc - DC) < 0.25, f"Dc = {dc}, expected {DC}"
+assert abs(gamma - GAMMA) < 0.3, f"gamma = {gamma}, expected {GAMMA}"
+assert float(f0["Dc_low"]) <= DC <= float(f0["Dc_high"]), f0
+assert float(f0["gamma_low"]) <= GAMMA <= float(f0["gamma_high"]), f0
+assert int(f0["censored_excluded"]) == 250, f0
+crit = read("critical_angle.csv")
+assert len(crit) == 1, crit
+tc = float(crit[0]["theta_c_deg"])
+assert abs(tc - THETA_C) < 1.5, f"theta_c = {tc}, expected {THETA_C}"
+assert float(crit[0]["theta_c_low"]) <= THETA_C <= float(crit[0]["theta_c_high"]), crit
+pngs = [n for n in os.listdir(out) if n.endswith(".png")]
+for prefix in ("fig1_", "fig2_", "fig3_", "fig4_", "fig5_", "fig6_"):
+    assert any(n.startswith(prefix) and os.path.getsize(os.path.join(out, n)) > 1000 for n in pngs), prefix
+print(f"recovered: p per D within its interval, Dc = {dc:.3f} (true {DC}), gamma = {gamma:.3f} "
+      f"(true {GAMMA}), theta_c = {tc:.2f} deg (true {THETA_C}); {len(pngs)} figures")

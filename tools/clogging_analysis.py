@@ -1,0 +1,114 @@
+"""Statistics of clogging studies (shared/docs/study.md, "Analysis the study needs").
+
+Pure functions on avalanche sizes; tools/report draws the figures and writes the tables.
+Censored replicas (no clog before the time limit, or the funnel emptied) are never counted as
+clogs: every statistic of the avalanche size uses the clogged replicas only, and the censored
+fraction is reported beside it.
+"""
+import numpy as np
+from scipy import optimize
+
+
+def pmf(sizes):
+    """Empirical P(s) on s = 0 .. max: (s values, probabilities)."""
+    sizes = np.asarray(sizes, dtype=np.int64)
+    counts = np.bincount(sizes)
+    return np.arange(len(counts)), counts / max(len(sizes), 1)
+
+
+def peak(sizes):
+    """The most probable avalanche size (the smallest if tied)."""
+    s, p = pmf(sizes)
+    return int(s[np.argmax(p)])
+
+
+def mean_and_error(sizes):
+    """<s> and its standard error."""
+    sizes = np.asarray(sizes, dtype=float)
+    if len(sizes) < 2:
+        return float(np.mean(sizes)) if len(sizes) else float("nan"), float("nan")
+    return float(sizes.mean()), float(sizes.std(ddof=1) / np.sqrt(len(sizes)))
+
+
+def escape_probability(sizes):
+    """Maximum-likelihood p of the independent-escape model P(s) = p^s (1 - p), s >= 0 (each
+    particle escapes with probability p, the first failure clogs): p = <s> / (1 + <s>)."""
+    m = float(np.mean(sizes))
+    return m / (1 + m)
+
+
+def tail_decay_rate(sizes, start):
+    """Exponential decay rate lambda of P(s) ~ exp(-lambda s) for s >= start (the part right
+    of the peak): the shifted geometric's maximum-likelihood fit, lambda = ln(1 + 1/<s - start>)."""
+    tail = np.asarray(sizes, dtype=float)
+    tail = tail[tail >= start] - start
+    if len(tail) == 0 or tail.mean() == 0:
+        return float("nan")
+    return float(np.log1p(1 / tail.mean()))
+
+
+def power_law(D, A, Dc, gamma):
+    """<s> = A (Dc - D)^(-gamma) (diverging at the critical orifice size Dc)."""
+    return A * np.power(np.maximum(Dc - D, 1e-12), -gamma)
+
+
+def fit_power_law(D, mean_s, error_s, start=None):
+    """Weighted least-squares fit of <s>(D) = A (Dc - D)^(-gamma): (A, Dc, gamma). Several
+    starting points (Dc beyond the largest D) unless `start` gives one."""
+    D, mean_s, error_s = map(lambda v: np.asarray(v, dtype=float), (D, mean_s, error_s))
+    sigma = np.where(np.isfinite(error_s) & (error_s > 0), error_s, np.maximum(mean_s, 1) * 0.1)
+    best = None
+    span = D.max() - D.min() if len(D) > 1 else 1.0
+    starts = [start] if start is not None else [
+        (mean_s[0] * (dc0 - D[0]) ** g0, dc0, g0)
+        for dc0 in D.max() + span * np.array([0.05, 0.2, 0.5, 1.0, 2.0, 5.0])
+        for g0 in (0.5, 1.0, 2.0, 4.0)]
+    for a0, dc0, g0 in starts:
+        try:
+            popt, _ = optimize.curve_fit(power_law, D, mean_s, p0=(a0, dc0, g0), sigma=sigma,
+                                         absolute_sigma=True, maxfev=20000,
+                                         bounds=([0, D.max() + 1e-9, 0.01], [np.inf, np.inf, 20]))
+        except (RuntimeError, ValueError):
+            continue
+        chi2 = float(np.sum(((power_law(D, *popt) - mean_s) / sigma) ** 2))
+        if best is None or chi2 < best[1]:
+            best = (popt, chi2)
+    if best is None:
+        return (float("nan"),) * 3
+    return tuple(float(x) for x in best[0])
+
+
+def bootstrap(samples_per_config, statistic, n=1000, seed=0, level=0.95):
+    """Percentile confidence interval of statistic(list of resampled samples), resampling the
+    replicas of each configuration with replacement. Returns (low, high, values)."""
+    rng = np.random.default_rng(seed)
+    values = []
+    for _ in range(n):
+        resampled = [rng.choice(s, size=len(s), replace=True) for s in samples_per_config]
+        v = statistic(resampled)
+        if np.all(np.isfinite(v)):
+            values.append(v)
+    values = np.array(values)
+    q = (1 - level) / 2
+    return np.quantile(values, q, axis=0), np.quantile(values, 1 - q, axis=0), values
+
+
+def logistic(theta, theta_c, width):
+    """Clogging probability falling from 1 to 0 around the critical angle theta_c."""
+    return 1 / (1 + np.exp((np.asarray(theta, dtype=float) - theta_c) / width))
+
+
+def fit_critical_angle(theta, clogged, total):
+    """Maximum-likelihood logistic fit of the clogged fraction (binomial per angle):
+    (theta_c, width)."""
+    theta, clogged, total = map(lambda v: np.asarray(v, dtype=float), (theta, clogged, total))
+
+    def nll(x):
+        p = np.clip(logistic(theta, x[0], np.exp(x[1])), 1e-12, 1 - 1e-12)
+        return -np.sum(clogged * np.log(p) + (total - clogged) * np.log(1 - p))
+
+    frac = clogged / np.maximum(total, 1)
+    start = theta[np.argmin(np.abs(frac - 0.5))]
+    best = min((optimize.minimize(nll, [start + d, np.log(w)], method="Nelder-Mead")
+                for d in (-5, 0, 5) for w in (0.5, 2, 5)), key=lambda r: r.fun)
+    return float(best.x[0]), float(np.exp(best.x[1]))
