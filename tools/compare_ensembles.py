@@ -3,7 +3,7 @@
 
     tools/compare_ensembles.py --a cpu_0.h5 cpu_1.h5 --b cuda.h5 [--names cpu cuda]
 
-Rows are matched by (seed, replica). Prints how many replicas give identical rows (same end
+Rows are matched by (configuration, seed, replica). Prints how many replicas give identical rows (same end
 reason, avalanche size and step count) and the two-sample Kolmogorov-Smirnov test of the
 avalanche-size distributions (clogged replicas; censored ones are listed apart). Exits 1 when
 the distributions differ (p <= 0.05), or, with fewer than two clogged replicas on a side, when
@@ -18,11 +18,15 @@ from scipy import stats
 
 
 def load(paths):
+    """Rows by (configuration, seed, replica); files without configurations (hopper run) are
+    configuration 0."""
     rows = {}
     for path in paths:
         with h5py.File(path, "r") as f:
-            for r in f["results"][...]:
-                rows[(int(r["seed"]), int(r["replica"]))] = r
+            res = f["results"][...]
+            has_config = "configuration" in res.dtype.names
+            for r in res:
+                rows[(int(r["configuration"]) if has_config else 0, int(r["seed"]), int(r["replica"]))] = r
     return rows
 
 
@@ -43,7 +47,7 @@ def main():
     print(f"identical rows (end reason, avalanche size, steps): {len(same)} of {len(common)}")
     for k in common:
         if k not in same:
-            print(f"  differs: seed {k[0]} replica {k[1]}: {na} s = {a[k]['avalanche_size']} "
+            print(f"  differs: configuration {k[0]} seed {k[1]} replica {k[2]}: {na} s = {a[k]['avalanche_size']} "
                   f"({a[k]['steps']} steps), {nb} s = {b[k]['avalanche_size']} ({b[k]['steps']} steps)")
     clogged = lambda rows: np.array([rows[k]["avalanche_size"] for k in common if not rows[k]["censored"]])
     sa, sb = clogged(a), clogged(b)

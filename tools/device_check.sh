@@ -11,7 +11,7 @@ set -uo pipefail
 OUT=${OUT:-device-out}
 LOG=$(mktemp -d)  # every log; packed into $OUT/logs.tar.gz at the end (few files come back)
 mkdir -p "$OUT"
-STEPS=${STEPS:-build tests mpi ensemble bench sanitizer profile}
+STEPS=${STEPS:-build tests mpi ensemble study bench sanitizer profile}
 BASELINE=${BASELINE:-}
 LANES=${LANES:-}
 summary=()
@@ -57,6 +57,10 @@ step mpi 300 bash -c 'set -e; for n in 1 2; do
       --names "cpu 1 rank" "cuda 2 ranks" || true'
 step ensemble 120 bash -c 'build-gpu/hopper run input/test_tiny_hopper.yaml --backend cuda --replicas 200 \
     --out "$OUT/ensemble_cuda.h5" --overwrite --quiet'
+# the smoke study in GPU replica pools against the same study on the CPU: identical rows
+step study 300 bash -c 'build-gpu/hopper study input/studies/smoke.yaml --quiet --out /tmp/smoke_cpu.h5 &&
+    build-gpu/hopper study input/studies/smoke.yaml --backend cuda --quiet --out /tmp/smoke_cuda.h5 &&
+    python3 tools/compare_ensembles.py --a /tmp/smoke_cpu.h5 --b /tmp/smoke_cuda.h5 --names cpu cuda'
 bench_args="--backend cuda --scene input/flat_D3.yaml --pile /tmp/flat_D3.pile.h5 --warmup 1000 --steps 2000"
 export bench_args
 step bench 240 bash -c 'build-gpu/hopper bench $bench_args --replicas 1 8 64 256 1024'
