@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "app/commands.hpp"
 #include "model/features.hpp"
 #include "model/timestep_analysis.hpp"
@@ -20,6 +22,16 @@ int info_command(const std::string& path) {
                s.funnel_diameter, s.funnel_diameter / s.diameter, s.orifice_diameter,
                s.orifice_diameter / s.diameter, s.cone_angle_deg, shape.cone_top_z);
     fmt::print("  features    {}\n", f.describe());
+    if (s.time_step_rayleigh > 0)
+        fmt::print("  time step   given as {:g} t_R of the material as written = {:.4e} s\n",
+                   s.time_step_rayleigh, s.time_step_given);
+    if (s.young_modulus_scale != 1)
+        fmt::print("  softening   young_modulus_scale {:g}: E = {:.4g} Pa (walls {:.4g} Pa); the time "
+                   "step {:.4e} s is scaled by {:g}^(-2/5) = {:.4f} to {:.4e} s (physics.md 8: t_c "
+                   "goes as E^(-2/5))\n",
+                   s.young_modulus_scale, s.particle.young_modulus, s.wall.young_modulus,
+                   s.time_step_given, s.young_modulus_scale, std::pow(s.young_modulus_scale, -0.4),
+                   s.time_step);
     fmt::print("{}", describe_timestep(s, analyse_timestep(s)));
     const MemoryEstimate m = estimate_memory(s, f);
     fmt::print("memory estimate (CPU backend)\n"

@@ -48,7 +48,10 @@ struct SceneDesc {
     Real cone_angle_deg = 0;        ///< theta from the horizontal; 0 = flat bottom
 
     Real gravity = 9.81;  ///< along -z [m/s^2]
-    Real time_step = 5e-7;
+    Real time_step = 5e-7;           ///< used [s]: as given (or t_R fraction), x scale^(-2/5)
+    Real time_step_given = 5e-7;     ///< as written, for the unsoftened material [s]
+    Real time_step_rayleigh = 0;     ///< the fraction of t_R when given as "<x> t_R" (0: in s)
+    Real young_modulus_scale = 1;    ///< stiffness softening applied to E (particles, walls)
     Real neighbor_skin = 1e-4;
 
     // stages: pour is always run; settle and discharge may be left out

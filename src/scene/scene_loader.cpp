@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "model/timestep_analysis.hpp"
+#include "physics/timestep.hpp"
 #include "scene/funnel_shape.hpp"
 #include "scene/scene.hpp"
 #include "scene/yaml_reader.hpp"
@@ -142,8 +143,30 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
 
     s.gravity = top.number("gravity", s.gravity);
     require(s.gravity >= 0, top, "gravity", "must be >= 0 (it acts along -z)");
-    s.time_step = top.number("time_step", s.time_step);
-    require(s.time_step > 0, top, "time_step", "must be positive (seconds)");
+    // the time step in seconds or as a fraction of the Rayleigh time, "<x> t_R" (physics.md
+    // 7.1), for the material as written; a stiffness softening then scales it by
+    // scale^(-2/5), which keeps dt / t_c (physics.md 8)
+    const std::string dt_text = top.text("time_step", "");
+    if (dt_text.size() > 3 && dt_text.substr(dt_text.size() - 3) == "t_R") {
+        try {
+            s.time_step_rayleigh = std::stod(dt_text.substr(0, dt_text.size() - 3));
+        } catch (const std::exception&) {
+            top.fail("time_step", "'" + dt_text + "': a fraction of the Rayleigh time is written '0.5 t_R'");
+        }
+        require(s.time_step_rayleigh > 0, top, "time_step", "the fraction of t_R must be positive");
+        s.time_step_given = s.time_step_rayleigh * rayleigh_time(s.radius(), s.density,
+                                                                 s.particle.young_modulus,
+                                                                 s.particle.poisson_ratio);
+    } else if (!dt_text.empty()) {
+        s.time_step_given = top.number("time_step", s.time_step);
+    }
+    require(s.time_step_given > 0, top, "time_step", "must be positive (seconds, or '<x> t_R')");
+    s.young_modulus_scale = top.number("young_modulus_scale", 1);
+    require(s.young_modulus_scale > 0 && s.young_modulus_scale <= 1, top, "young_modulus_scale",
+            "must lie in (0, 1]: the factor that softens E (0.01 = a hundred times softer)");
+    s.particle.young_modulus *= s.young_modulus_scale;
+    if (std::isfinite(s.wall.young_modulus)) s.wall.young_modulus *= s.young_modulus_scale;
+    s.time_step = s.time_step_given * std::pow(s.young_modulus_scale, -0.4);
     s.neighbor_skin = top.length("neighbor_skin", 0.1 * s.diameter);
     require(s.neighbor_skin > 0 && s.neighbor_skin <= s.diameter, top, "neighbor_skin",
             "must lie in (0, d]; 0.1 d is a good value");

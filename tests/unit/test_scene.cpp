@@ -1,10 +1,12 @@
 // Scene loading: lengths with units, defaults, and every kind of bad input with file:line.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "core/error.hpp"
 #include "model/timestep_analysis.hpp"
+#include "physics/timestep.hpp"
 #include "scene/scene.hpp"
 
 using namespace hopper;
@@ -118,3 +120,41 @@ TEST(Scene, WrongTypesAndRanges) {
     expect_error("particles: [1, 2]\n", 1, "must be a mapping");
     expect_error("particles:\n  count: 3\n  :: bad\n  [\n", 5, "not valid YAML");  // unclosed at the end
 }
+
+namespace {
+
+std::string with_top(const std::string& extra) {
+    return "particles:\n  count: 100\n  diameter: 1.0e-3\nfunnel:\n  diameter: 15 d\n" + extra;
+}
+
+TEST(Scene, TimeStepAsAFractionOfTheRayleighTime) {
+    const SceneDesc s = parse_scene(with_top("time_step: 0.5 t_R\n"), "<t>");
+    const Real tr = rayleigh_time(s.radius(), s.density, s.particle.young_modulus, s.particle.poisson_ratio);
+    EXPECT_DOUBLE_EQ(s.time_step, 0.5 * tr);
+    EXPECT_DOUBLE_EQ(s.time_step_rayleigh, 0.5);
+    EXPECT_NEAR(tr, 5.116e-7, 0.002e-7);  // validation.md: t_R of the study material
+    EXPECT_THROW(parse_scene(with_top("time_step: fast t_R\n"), "<t>"), SceneError);
+    EXPECT_THROW(parse_scene(with_top("time_step: -1 t_R\n"), "<t>"), SceneError);
+}
+
+TEST(Scene, StiffnessSofteningScalesEAndTheTimeStep) {
+    // physics.md 8: t_c goes as E^(-2/5): E/100 allows dt x 6.31
+    const SceneDesc s = parse_scene(with_top("young_modulus_scale: 0.01\ntime_step: 5.0e-7\n"), "<t>");
+    EXPECT_DOUBLE_EQ(s.particle.young_modulus, 70e9 * 0.01);
+    EXPECT_DOUBLE_EQ(s.wall.young_modulus, 70e9 * 0.01);
+    EXPECT_NEAR(s.time_step, 5e-7 * 6.3096, 5e-7 * 1e-4);
+    EXPECT_DOUBLE_EQ(s.time_step_given, 5e-7);
+    // a rigid wall stays rigid
+    const SceneDesc r = parse_scene(with_top("young_modulus_scale: 0.1\nwalls:\n  young_modulus: inf\n"), "<t>");
+    EXPECT_TRUE(std::isinf(r.wall.young_modulus));
+    for (const char* bad : {"young_modulus_scale: 0\n", "young_modulus_scale: 2\n"}) {
+        try {
+            parse_scene(with_top(bad), "<t>");
+            ADD_FAILURE() << bad << " was accepted";
+        } catch (const SceneError& e) {
+            EXPECT_NE(std::string(e.what()).find("young_modulus_scale"), std::string::npos) << e.what();
+        }
+    }
+}
+
+}  // namespace
