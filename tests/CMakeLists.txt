@@ -33,7 +33,8 @@ hopper_test(validation_tests LABEL validation SOURCES
   validation/test_impacts.cpp
   validation/test_energy.cpp
   validation/test_contact_mechanics.cpp
-  validation/test_chung_ooi.cpp)
+  validation/test_chung_ooi.cpp
+  validation/test_hard_cases.cpp)
 hopper_test(backend_tests LABEL backend SOURCES
   backend/test_backends.cpp)
 if(DEM_SKIP_GPU_TESTS)

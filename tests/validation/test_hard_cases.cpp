@@ -1,0 +1,143 @@
+// Hard cases that must stay numerically stable (accuracy issue): impacts far faster than the
+// pour's at the study's dt = 5e-7 s, and particles on the edges where two wall pieces meet.
+#include <gtest/gtest.h>
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "model/sim_params.hpp"
+#include "physics/particle_forces.hpp"
+#include "test_support.hpp"
+
+using namespace hopper;
+
+namespace {
+
+/// Study spheres (d = 1 mm, E = 70 GPa, e = 0.8, mu = 0.2) at relative speed v: a head-on pair
+/// or one sphere onto the baffle plane, started `phase` x v dt before touching.
+SceneDesc fast_impact(bool pair, Real v, Real phase) {
+    const Real gap = 1e-7 + phase * v * 5e-7;
+    std::string list;
+    if (pair)
+        list = fmt::format("    - {{position: [{}, 0, 10 d], velocity: [{}, 0, 0]}}\n"
+                           "    - {{position: [{}, 0, 10 d], velocity: [{}, 0, 0]}}\n",
+                           -5e-4 - gap / 2, v / 2, 5e-4 + gap / 2, -v / 2);
+    else
+        list = fmt::format("    - {{position: [0, 0, {}], velocity: [0, 0, {}]}}\n", 5e-4 + gap, -v);
+    return test::scene(test::study_particles_yaml(0.8) + R"(funnel:
+  diameter: 20 d
+  orifice_diameter: 6 d
+gravity: 0
+time_step: 5.0e-7
+stages: [pour]
+pour:
+  mode: given
+  particles:
+)" + list);
+}
+
+}  // namespace
+
+// 1, 5 and 10 m/s (up to ten times the pour's impacts; 10 m/s leaves 3.8 steps per collision)
+// between particles and on a wall at dt = 5e-7 s, over 8 entry phases each: every value stays
+// finite, no energy is created (restitution <= 1), the overlap stays below 2 % of the radius
+// (Hertz: 1.2 % at 10 m/s), and the restitution stays within 0.1 of the set 0.8.
+TEST(HardCases, FastImpactsAtTheStudyTimeStepStayStable) {
+    for (const bool pair : {true, false})
+        for (const Real v : {1.0, 5.0, 10.0}) {
+            Real lo = 2, hi = 0, deepest = 0;
+            for (int k = 0; k < 8; ++k) {
+                test::Engine e(fast_impact(pair, v, (k + 0.5) / 8));
+                bool touched = false;
+                for (int s = 0; s < 20000; ++s) {
+                    e.advance(1);
+                    const SimState st = e.state();
+                    const ParticleStore& p = st.particles;
+                    const Real overlap = pair ? 1e-3 - norm(p.position[1] - p.position[0]) : 5e-4 - p.position[0].z;
+                    ASSERT_TRUE(std::isfinite(overlap) && std::isfinite(norm(p.velocity[0])));
+                    deepest = std::max(deepest, overlap);
+                    if (overlap > 0) touched = true;
+                    else if (touched) {
+                        const Real out = pair ? p.velocity[1].x - p.velocity[0].x : p.velocity[0].z;
+                        lo = std::min(lo, out / v);
+                        hi = std::max(hi, out / v);
+                        break;
+                    }
+                }
+                ASSERT_TRUE(touched);
+            }
+            SCOPED_TRACE(fmt::format("{} at {} m/s", pair ? "pair" : "wall", v));
+            std::printf("%s at %g m/s: restitution %.4f .. %.4f, deepest overlap %.3g R\n",
+                        pair ? "pair" : "wall", v, lo, hi, deepest / 5e-4);
+            EXPECT_LE(hi, 1.0) << "energy was created";
+            EXPECT_GE(lo, 0.7);
+            EXPECT_LE(hi, 0.9);
+            EXPECT_LT(deepest, 0.02 * 5e-4);
+        }
+}
+
+namespace {
+
+/// The wall force on one frictionless sphere at x (no partners, gravity off).
+template <bool kCone>
+Vec3 wall_force(const SimParams& prm, Vec3 x) {
+    const Vec3 v{};
+    const Real r = prm.max_radius, m = 1.309e-6;
+    const uint8_t active = 1;
+    const ParticleView p{&x, &v, nullptr, &r, &m, &active, nullptr};
+    const RowView row{nullptr, nullptr, 0, 1, 0};
+    const WallHistoryView wall{nullptr, 1};
+    ForceParams fp = force_params(prm);
+    fp.gravity = Vec3{};
+    return particle_forces<FeatureSet<false, kCone>>(fp, prm.funnel, false, p, 0, row, wall).force;
+}
+
+/// Moves the sphere along a path in steps of 1/400 of the overlap `dip` it keeps with the
+/// walls: the force must stay finite and change by less than 2 % of its largest value per step
+/// (a Hertz force, F ~ delta^1.5, changes by 0.4 % per step at full overlap; a jump where one
+/// wall piece hands over to the next would show as a change of order F).
+template <bool kCone>
+void expect_continuous(const SimParams& prm, Vec3 from, Vec3 to, const char* what, Real dip = 1e-6) {
+    SCOPED_TRACE(what);
+    const int n = static_cast<int>(std::ceil(norm(to - from) / (dip / 400)));
+    Vec3 last = wall_force<kCone>(prm, from);
+    Real largest = norm(last), biggest_jump = 0;
+    for (int k = 1; k <= n; ++k) {
+        const Vec3 f = wall_force<kCone>(prm, from + (Real(k) / n) * (to - from));
+        ASSERT_TRUE(std::isfinite(norm(f))) << "step " << k;
+        biggest_jump = std::max(biggest_jump, norm(f - last));
+        largest = std::max(largest, norm(f));
+        last = f;
+    }
+    ASSERT_GT(largest, 0) << "the path never touched a wall";
+    EXPECT_LT(biggest_jump, 0.02 * largest) << "largest step change " << biggest_jump << " N of " << largest << " N";
+}
+
+}  // namespace
+
+TEST(HardCases, ForcesAreContinuousWhereWallPiecesMeet) {
+    const SceneDesc flat = test::scene(test::study_particles_yaml(0.8) + "  count: 10\nfunnel:\n  diameter: 15 d\n  orifice_diameter: 3 d\n  cone_angle: 0\n");
+    const SimParams pf = make_sim_params(flat);
+    const Real R = 5e-4, dip = 1e-6;  // overlap of the moving sphere [m]
+    const Real ro = pf.funnel.orifice_radius, rc = pf.funnel.cylinder_radius;
+    // across the orifice rim: from the flat face over the edge into the opening
+    expect_continuous<false>(pf, {ro + 2 * R, 0, R - dip}, {ro - 0.5 * R, 0, R - dip}, "flat face onto the rim edge");
+    // over the rim edge itself, sliding down around it
+    expect_continuous<false>(pf, {ro + R, 0, R - dip}, {ro - R + dip, 0, -0.2 * R}, "around the rim edge");
+    // into the corner between the cylinder and the bottom
+    expect_continuous<false>(pf, {rc - 3 * R, 0, R - dip}, {rc - R + dip, 0, R - dip}, "along the floor into the corner");
+    expect_continuous<false>(pf, {rc - R + dip, 0, 3 * R}, {rc - R + dip, 0, R - dip}, "down the wall into the corner");
+
+    const SceneDesc cone = test::scene(test::study_particles_yaml(0.8) + "  count: 10\nfunnel:\n  diameter: 15 d\n  orifice_diameter: 3 d\n  cone_angle: 45\n");
+    const SimParams pc = make_sim_params(cone);
+    const Real c = std::cos(45 * M_PI / 180), s = std::sin(45 * M_PI / 180);
+    const Real roc = pc.funnel.orifice_radius;
+    // along the cone face (inward normal (-s, c)) down onto the orifice edge and past it
+    const Real off = R - dip;
+    expect_continuous<true>(pc, {roc + 3 * R * c - off * s, 0, 3 * R * s + off * c},
+                            {roc - 0.5 * R, 0, off * c}, "cone face onto the orifice edge");
+    // the cone's top meets the cylinder
+    const Real top = pc.funnel.cone_top_z, rcc = pc.funnel.cylinder_radius;
+    expect_continuous<true>(pc, {rcc - R + dip, 0, top + 3 * R}, {rcc - 3 * R * c - off * s, 0, top - 3 * R * s + off * c},
+                            "cylinder wall onto the cone top");
+}
