@@ -111,6 +111,13 @@ private:
     /// The watchdog of ReplicaRun, on a slot's latest totals.
     void watchdog(const cuda::SlotStatus& st, const ReplicaJob& job) const {
         const Observation& o = st.last;
+        if (o.max_overlap > kMaxOverlapRatio)
+            throw UnstableRun("replica " + std::to_string(job.replica) + " of " + job.scene->path +
+                              " went unstable by step " + std::to_string(st.stage.counters.step) +
+                              ": a contact overlaps by " + std::to_string(o.max_overlap) +
+                              " of a radius (limit " + std::to_string(kMaxOverlapRatio) +
+                              "); the material is too soft for its load or time_step too large "
+                              "(see hopper info)");
         if (o.nonfinite == 0 && o.escaped == 0 && o.max_speed <= m_params.speed_limit) return;
         throw UnstableRun(
             "replica " + std::to_string(job.replica) + " of " + job.scene->path +

@@ -368,6 +368,13 @@ __global__ void observe(V d) {
     if (o.kinetic_energy) atomicAdd(&a.energy, static_cast<unsigned long long>(o.kinetic_energy));
     if (o.escaped) atomicAdd(&a.escaped, 1ull);
     atomicMax(&a.speed_bits, double_bits(o.speed));
+    {
+        const ParticleView p{d.x, d.v, nullptr, d.radius, d.mass, d.state, d.id};
+        const int cur = d.control->parity;
+        const RowView row{d.partner[cur], nullptr, i, d.total, d.count[cur][i]};
+        const Real deepest = max_overlap_ratio<FS>(c.funnel, d.status[slot].stage.baffle_closed, p, i, row);
+        if (deepest > 0) atomicMax(&a.overlap_bits, double_bits(deepest));
+    }
     if (o.speed_near_orifice > 0) atomicMax(&a.near_bits, double_bits(o.speed_near_orifice));
     atomicMax(&a.height_key, ordered_key(o.height));
 }

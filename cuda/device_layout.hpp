@@ -66,6 +66,7 @@ struct SlotStatus {
 struct SlotAccum {
     unsigned long long active, in_funnel, energy, nonfinite, escaped;
     unsigned long long near_bits, height_key, speed_bits;
+    unsigned long long overlap_bits;  ///< deepest contact over the radius (non-negative double)
     unsigned long long exits_step;  ///< exits of the current step
 };
 
@@ -130,6 +131,7 @@ HOPPER_HD inline Observation observation_of(const SlotAccum& a) {
     o.max_speed_near_orifice = bits_double(a.near_bits);
     o.max_height = ordered_value(a.height_key);
     o.max_speed = bits_double(a.speed_bits);
+    o.max_overlap = bits_double(a.overlap_bits);
     return o;
 }
 

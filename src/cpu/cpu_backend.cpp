@@ -42,7 +42,9 @@ public:
         for (int64_t s = 0; s < steps; ++s) step(c);
     }
 
-    Observation observe() const override { return observe_particles<FS>(m_params, m_state.particles); }
+    Observation observe() const override {
+        return observe_particles<FS>(m_params, m_state.particles, m_state.rows, m_baffle_closed);
+    }
 
 private:
     void step(StepCounters& c) {

@@ -82,7 +82,7 @@ public:
     }
 
     Observation observe(const LocalState& s) const {
-        return observe_particles<FS>(m_params, s.p, s.owned.data());
+        return observe_particles<FS>(m_params, s.p, s.rows, m_baffle_closed, s.owned.data());
     }
 
     /// Opening the baffle drops its wall histories.

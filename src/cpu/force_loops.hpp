@@ -83,14 +83,17 @@ void second_kick(const SimParams& prm, ParticleStore& p, const uint8_t* owned = 
 /// The stage machine's totals over every active (owned) particle: integer sums and maxima, so
 /// the thread count never changes a bit.
 template <class FS>
-Observation observe_particles(const SimParams& prm, const ParticleStore& p,
-                              const uint8_t* owned = nullptr) {
+Observation observe_particles(const SimParams& prm, const ParticleStore& p, const ContactRows& rows,
+                              bool baffle_closed, const uint8_t* owned = nullptr) {
     const int64_t n = static_cast<int64_t>(p.size());
     int64_t active = 0, in_funnel = 0, energy = 0, nonfinite = 0, escaped = 0;
-    Real near = 0, top = -1e300, fastest = 0;
+    Real near = 0, top = -1e300, fastest = 0, deepest = 0;
     const Real unit = prm.energy_unit, r_obs = prm.observe_radius;
+    const ParticleView view{p.position.data(), p.velocity.data(),
+                            FS::kFriction ? p.omega.data() : nullptr, p.radius.data(),
+                            p.mass.data(), p.active.data(), p.id.data()};
 #pragma omp parallel for reduction(+ : active, in_funnel, energy, nonfinite, escaped) \
-    reduction(max : near, top, fastest) schedule(static)
+    reduction(max : near, top, fastest, deepest) schedule(static)
     for (int64_t i = 0; i < n; ++i) {
         if (!p.active[i] || (owned && !owned[i])) continue;
         ++active;
@@ -107,6 +110,11 @@ Observation observe_particles(const SimParams& prm, const ParticleStore& p,
         fastest = std::max(fastest, po.speed);
         near = std::max(near, po.speed_near_orifice);
         top = std::max(top, po.height);
+        if (rows.rows() == p.size()) {
+            const RowView row{rows.partner.data(), nullptr, rows.row_start[i], 1,
+                              static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
+            deepest = std::max(deepest, max_overlap_ratio<FS>(prm.funnel, baffle_closed, view, i, row));
+        }
     }
     Observation o;
     o.active = active;
@@ -114,6 +122,7 @@ Observation observe_particles(const SimParams& prm, const ParticleStore& p,
     o.kinetic_energy = energy;
     o.max_speed_near_orifice = near;
     o.max_height = top;
+    o.max_overlap = deepest;
     o.max_speed = fastest;
     o.nonfinite = nonfinite;
     o.escaped = escaped;

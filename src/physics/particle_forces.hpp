@@ -170,6 +170,29 @@ HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeom
                                  wall.slot(kWallBaffle), prm.dt);
 }
 
+/// The largest overlap of active particle i with a listed partner or a wall, over its radius
+/// (the watchdog's measure of a contact gone too deep; the same contacts particle_forces sums).
+template <class FS>
+HOPPER_HD inline Real max_overlap_ratio(const FunnelGeometry& g, bool baffle_closed,
+                                        const ParticleView& p, int64_t i, const RowView& row) {
+    const Vec3 xi = p.x[i];
+    const Real ri = p.radius[i];
+    Real worst = 0;
+    for (int32_t e = 0; e < row.count; ++e) {
+        const int64_t j = row.partner[row.begin + e * row.stride];
+        if (!p.active[j]) continue;
+        const Real dn = ri + p.radius[j] - sqrt(norm2(p.x[j] - xi));
+        if (dn > 0) worst = fmax(worst, dn / fmin(ri, p.radius[j]));
+    }
+    WallContact walls[kWallTerms] = {cylinder_contact(g, xi, ri),
+                                     FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri),
+                                     baffle_closed ? baffle_contact(g, xi, ri) : WallContact{}};
+    if (!walls[kTermBottom].touching) walls[kTermBottom] = rim_contact(g, xi, ri);
+    for (const WallContact& c : walls)
+        if (c.touching) worst = fmax(worst, (ri - c.distance) / ri);
+    return worst;
+}
+
 /// Total force and torque on active particle i: gravity, then its contacts in partner-id
 /// order, then the wall terms in WallTerm order. Histories of open contacts are reset here.
 /// The lanes share the evaluations (lane l takes entries l, l + G, ...) but the sum is taken

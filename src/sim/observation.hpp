@@ -18,7 +18,13 @@ struct Observation {
     Real max_speed = 0;              ///< largest speed anywhere
     int64_t nonfinite = 0;           ///< particles with a NaN or infinite position or velocity
     int64_t escaped = 0;             ///< particles outside the cylinder wall
+    Real max_overlap = 0;            ///< deepest contact, overlap over the particle's radius
 };
+
+/// Contacts deeper than this fraction of the radius stop a run (the watchdog): the study's
+/// material overlaps by ~0.2 % of a radius at 1 m/s and ~1.4 % at 10 m/s; a softened or a
+/// too-coarsely stepped scene that goes past 10 % no longer models rigid grains.
+constexpr Real kMaxOverlapRatio = 0.1;
 
 /// True for a finite value (x - x is NaN for infinities and NaN); works in host and device code.
 HOPPER_HD inline bool is_finite(Real x) { return x - x == 0; }

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "model/features.hpp"
+#include "physics/particle_forces.hpp"
 
 namespace hopper {
 
@@ -84,7 +86,9 @@ void ReplicaRun::insert_next_layer() {
 void ReplicaRun::watchdog(const Observation& obs) const {
     const int64_t nonfinite = m_comm.sum(obs.nonfinite), escaped = m_comm.sum(obs.escaped);
     const Real fastest = m_comm.max(obs.max_speed);
+    const Real deepest = m_comm.max(obs.max_overlap);
     const Real limit = m_params.speed_limit;
+    if (deepest > kMaxOverlapRatio) overlap_watchdog(deepest);
     if (nonfinite == 0 && escaped == 0 && fastest <= limit) return;
     SimState state;
     m_backend->store(state);
@@ -108,6 +112,39 @@ void ReplicaRun::watchdog(const Observation& obs) const {
         "reduce time_step (see hopper info){}",
         m_stage.counters.step, time(), stage_name(m_stage.stage), nonfinite, escaped, fastest,
         limit, culprits));
+}
+
+/// A contact deeper than kMaxOverlapRatio of a radius: stops with the deepest particles.
+void ReplicaRun::overlap_watchdog(Real deepest) const {
+    SimState state;
+    m_backend->store(state);
+    const ParticleStore& p = state.particles;
+    std::string culprits;
+    if (state.rows.rows() == p.size()) {
+        const ParticleView view{p.position.data(), p.velocity.data(), nullptr, p.radius.data(),
+                                p.mass.data(), p.active.data(), p.id.data()};
+        const bool closed = m_stage.baffle_closed;
+        int listed = 0;
+        for (std::size_t i = 0; i < p.size() && listed < 5; ++i) {
+            const RowView row{state.rows.partner.data(), nullptr, state.rows.row_start[i], 1,
+                              static_cast<int32_t>(state.rows.row_start[i + 1] - state.rows.row_start[i])};
+            bool ghost_partner = false;  // a partner on another rank (index -1): skip the pairs
+            for (int32_t e = 0; e < row.count; ++e) ghost_partner |= row.partner[row.begin + e] < 0;
+            const RowView safe = ghost_partner ? RowView{nullptr, nullptr, 0, 1, 0} : row;
+            const Real r = m_params.funnel.cone_sin > 0
+                               ? max_overlap_ratio<FeatureSet<false, true>>(m_params.funnel, closed, view, i, safe)
+                               : max_overlap_ratio<FeatureSet<false, false>>(m_params.funnel, closed, view, i, safe);
+            if (!p.active[i] || r <= kMaxOverlapRatio) continue;
+            culprits += fmt::format("\n  particle {} at ({:.6g}, {:.6g}, {:.6g}) m overlaps by {:.3g} of its radius",
+                                    p.id[i], p.position[i].x, p.position[i].y, p.position[i].z, r);
+            ++listed;
+        }
+    }
+    throw UnstableRun(fmt::format(
+        "the run went unstable at step {} (t = {:.6f} s, {} stage): a contact overlaps by {:.3g} "
+        "of a particle radius, beyond the limit {:g}; the material is too soft for its load or "
+        "the time step too large (see hopper info){}",
+        m_stage.counters.step, time(), stage_name(m_stage.stage), deepest, kMaxOverlapRatio, culprits));
 }
 
 void ReplicaRun::check(Observation& obs) {

@@ -48,6 +48,7 @@ public:
 private:
     void check(Observation& obs);
     void watchdog(const Observation& obs) const;
+    [[noreturn]] void overlap_watchdog(Real deepest) const;
     void insert_next_layer();
 
     const SceneDesc& m_scene;

@@ -5,8 +5,10 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "model/sim_params.hpp"
 #include "physics/particle_forces.hpp"
+#include "sim/replica_run.hpp"
 #include "test_support.hpp"
 
 using namespace hopper;
@@ -140,4 +142,41 @@ TEST(HardCases, ForcesAreContinuousWhereWallPiecesMeet) {
     const Real top = pc.funnel.cone_top_z, rcc = pc.funnel.cylinder_radius;
     expect_continuous<true>(pc, {rcc - R + dip, 0, top + 3 * R}, {rcc - 3 * R * c - off * s, 0, top - 3 * R * s + off * c},
                             "cylinder wall onto the cone top");
+}
+
+TEST(HardCases, OverlapRatioSeesPairsAndWalls) {
+    const SceneDesc s = test::scene(test::study_particles_yaml(0.8) + "  count: 10\nfunnel:\n  diameter: 15 d\n  orifice_diameter: 3 d\n");
+    const SimParams prm = make_sim_params(s);
+    const Real r = 5e-4, m = 1.309e-6;
+    const Vec3 x[2] = {{4e-3, 0, 2e-3}, {4e-3 + 2 * r - 0.3 * r, 0, 2e-3}};  // 0.3 r pair overlap
+    const Vec3 v[2] = {};
+    const Real radius[2] = {r, r}, mass[2] = {m, m};
+    const uint8_t active[2] = {1, 1};
+    const int32_t partner[1] = {1};
+    const ParticleView p{x, v, nullptr, radius, mass, active, nullptr};
+    EXPECT_NEAR((max_overlap_ratio<FeatureSet<false, false>>(prm.funnel, true, p, 0, RowView{partner, nullptr, 0, 1, 1})),
+                0.3, 1e-12);
+    EXPECT_EQ((max_overlap_ratio<FeatureSet<false, false>>(prm.funnel, true, p, 0, RowView{partner, nullptr, 0, 1, 0})), 0)
+        << "an unlisted pair is not a contact";
+    const Vec3 low[1] = {{4e-3, 0, 0.8 * r}};  // 0.2 r into the floor
+    const ParticleView q{low, v, nullptr, radius, mass, active, nullptr};
+    EXPECT_NEAR((max_overlap_ratio<FeatureSet<false, false>>(prm.funnel, true, q, 0, RowView{nullptr, nullptr, 0, 1, 0})),
+                0.2, 1e-12);
+}
+
+// A pile far too soft for its weight (E = 5 kPa): its contacts sink past 10 % of a radius and
+// the watchdog stops the run, naming the limit and the particles.
+TEST(HardCases, WatchdogStopsAContactThatGoesTooDeep) {
+    SceneDesc s = test::lattice_pile();
+    s = test::scene(std::string(s.text).replace(s.text.find("young_modulus: 0.7e9"), 20, "young_modulus: 5.0e3"));
+    ReplicaRun run(s, make_cpu_backend(derive_features(s), make_sim_params(s)));
+    try {
+        run.run();
+        FAIL() << "the soft pile ran to its end";
+    } catch (const UnstableRun& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("overlaps by"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("of a particle radius, beyond the limit 0.1"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("particle "), std::string::npos) << msg;
+    }
 }
