@@ -357,7 +357,7 @@ __global__ void observe(V d) {
     const SlotConfig& c = d.config[slot];
     const Vec3 w = FS::kFriction ? d.w[i] : Vec3{};
     const ParticleObservation o = observe_particle(c.funnel, d.x[i], d.v[i], w, d.radius[i],
-                                                   d.mass[i], c.rules.energy_unit, c.observe_radius);
+                                                   d.mass[i], c.rules.energy_unit, c.observe_radius, d.fp.gravity);
     SlotAccum& a = d.accum[slot];
     atomicAdd(&a.active, 1ull);
     if (!d.exited[i]) atomicAdd(&a.in_funnel, 1ull);
@@ -366,6 +366,7 @@ __global__ void observe(V d) {
         return;
     }
     if (o.kinetic_energy) atomicAdd(&a.energy, static_cast<unsigned long long>(o.kinetic_energy));
+    if (o.potential_energy) atomicAdd(&a.potential, static_cast<unsigned long long>(o.potential_energy));
     if (o.escaped) atomicAdd(&a.escaped, 1ull);
     atomicMax(&a.speed_bits, double_bits(o.speed));
     {

@@ -67,6 +67,7 @@ struct SlotAccum {
     unsigned long long active, in_funnel, energy, nonfinite, escaped;
     unsigned long long near_bits, height_key, speed_bits;
     unsigned long long overlap_bits;  ///< deepest contact over the radius (non-negative double)
+    unsigned long long potential;     ///< potential-energy sum (two's complement of an int64)
     unsigned long long exits_step;  ///< exits of the current step
 };
 
@@ -126,6 +127,7 @@ HOPPER_HD inline Observation observation_of(const SlotAccum& a) {
     o.active = static_cast<int64_t>(a.active);
     o.in_funnel = static_cast<int64_t>(a.in_funnel);
     o.kinetic_energy = static_cast<int64_t>(a.energy);
+    o.potential_energy = static_cast<int64_t>(a.potential);
     o.nonfinite = static_cast<int64_t>(a.nonfinite);
     o.escaped = static_cast<int64_t>(a.escaped);
     o.max_speed_near_orifice = bits_double(a.near_bits);

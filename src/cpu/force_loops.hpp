@@ -86,13 +86,13 @@ template <class FS>
 Observation observe_particles(const SimParams& prm, const ParticleStore& p, const ContactRows& rows,
                               bool baffle_closed, const uint8_t* owned = nullptr) {
     const int64_t n = static_cast<int64_t>(p.size());
-    int64_t active = 0, in_funnel = 0, energy = 0, nonfinite = 0, escaped = 0;
+    int64_t active = 0, in_funnel = 0, energy = 0, potential = 0, nonfinite = 0, escaped = 0;
     Real near = 0, top = -1e300, fastest = 0, deepest = 0;
     const Real unit = prm.energy_unit, r_obs = prm.observe_radius;
     const ParticleView view{p.position.data(), p.velocity.data(),
                             FS::kFriction ? p.omega.data() : nullptr, p.radius.data(),
                             p.mass.data(), p.active.data(), p.id.data()};
-#pragma omp parallel for reduction(+ : active, in_funnel, energy, nonfinite, escaped) \
+#pragma omp parallel for reduction(+ : active, in_funnel, energy, potential, nonfinite, escaped) \
     reduction(max : near, top, fastest, deepest) schedule(static)
     for (int64_t i = 0; i < n; ++i) {
         if (!p.active[i] || (owned && !owned[i])) continue;
@@ -100,12 +100,13 @@ Observation observe_particles(const SimParams& prm, const ParticleStore& p, cons
         if (!p.exited[i]) ++in_funnel;
         const Vec3 w = FS::kFriction ? p.omega[i] : Vec3{};
         const ParticleObservation po = observe_particle(
-            prm.funnel, p.position[i], p.velocity[i], w, p.radius[i], p.mass[i], unit, r_obs);
+            prm.funnel, p.position[i], p.velocity[i], w, p.radius[i], p.mass[i], unit, r_obs, prm.gravity);
         if (po.nonfinite) {
             ++nonfinite;
             continue;
         }
         energy += po.kinetic_energy;
+        potential += po.potential_energy;
         escaped += po.escaped;
         fastest = std::max(fastest, po.speed);
         near = std::max(near, po.speed_near_orifice);
@@ -120,6 +121,7 @@ Observation observe_particles(const SimParams& prm, const ParticleStore& p, cons
     o.active = active;
     o.in_funnel = in_funnel;
     o.kinetic_energy = energy;
+    o.potential_energy = potential;
     o.max_speed_near_orifice = near;
     o.max_height = top;
     o.max_overlap = deepest;

@@ -147,6 +147,29 @@ void ReplicaRun::overlap_watchdog(Real deepest) const {
         m_stage.counters.step, time(), stage_name(m_stage.stage), deepest, kMaxOverlapRatio, culprits));
 }
 
+/// While the pile settles nothing enters or leaves and the baffle is closed: kinetic plus
+/// potential energy can only fall, except for elastic energy the contacts give back, which is
+/// at most the kinetic energy they took in. A rise beyond the previous check's kinetic energy
+/// plus a tenth of m g d per particle is energy from nowhere: the run stops.
+void ReplicaRun::closed_system_watchdog(int64_t kinetic, int64_t potential, int64_t active) {
+    if (m_stage.stage != Stage::Settle) {
+        m_closed_energy_valid = false;
+        return;
+    }
+    const Real unit = m_params.energy_unit;
+    const Real ke = kinetic * unit, energy = ke + potential * unit * kPotentialUnits;
+    const Real slack = m_closed_kinetic + 0.1 * active * m_scene.particle_mass() * m_scene.gravity * m_scene.diameter;
+    if (m_closed_energy_valid && energy > m_closed_energy + slack)
+        throw UnstableRun(fmt::format(
+            "the run went unstable at step {} (t = {:.6f} s, settle stage): the energy of the closed "
+            "pile grew from {:.6g} J to {:.6g} J within {} steps (more than the {:.3g} J the contacts "
+            "could give back); reduce time_step (see hopper info)",
+            m_stage.counters.step, time(), m_closed_energy, energy, m_scene.check_every, slack));
+    m_closed_energy = energy;
+    m_closed_kinetic = ke;
+    m_closed_energy_valid = true;
+}
+
 void ReplicaRun::check(Observation& obs) {
     watchdog(obs);
     // totals over every rank: what the stage machine decides on
@@ -156,6 +179,7 @@ void ReplicaRun::check(Observation& obs) {
     total.kinetic_energy = m_comm.sum(obs.kinetic_energy);
     total.max_height = m_comm.max(obs.max_height);
     total.max_speed_near_orifice = m_comm.max(obs.max_speed_near_orifice);
+    closed_system_watchdog(total.kinetic_energy, m_comm.sum(obs.potential_energy), total.active);
     const StageDecision d = stage_update(m_rules, m_stage, total, m_plan.layers() - m_layers_in);
     if (d.insert_layer) insert_next_layer();
     if (d.open_baffle) m_backend->set_baffle(false);

@@ -49,6 +49,7 @@ private:
     void check(Observation& obs);
     void watchdog(const Observation& obs) const;
     [[noreturn]] void overlap_watchdog(Real deepest) const;
+    void closed_system_watchdog(int64_t kinetic, int64_t potential, int64_t active);
     void insert_next_layer();
 
     const SceneDesc& m_scene;
@@ -61,6 +62,8 @@ private:
     SimParams m_params;  ///< the scene's derived limits and units (energy unit, speed limit)
     StageRules m_rules;
     Observation m_last{};
+    bool m_closed_energy_valid = false;  ///< the settle stage's last energy (closed_system_watchdog)
+    Real m_closed_energy = 0, m_closed_kinetic = 0;
 };
 
 /// The stage rules of a scene (shared by every backend's stage machine).

@@ -180,3 +180,50 @@ TEST(HardCases, WatchdogStopsAContactThatGoesTooDeep) {
         EXPECT_NE(msg.find("particle "), std::string::npos) << msg;
     }
 }
+
+namespace {
+
+/// The CPU backend with a fault: from step `from` on, every advance doubles every velocity
+/// (energy from nowhere, as an unstable integrator would make).
+class HeatingBackend final : public Backend {
+public:
+    HeatingBackend(std::unique_ptr<Backend> inner, int64_t from) : m_inner(std::move(inner)), m_from(from) {}
+    std::string name() const override { return "heating cpu"; }
+    void load(const SimState& s) override { m_inner->load(s); }
+    void store(SimState& s) const override { m_inner->store(s); }
+    void set_baffle(bool closed) override { m_inner->set_baffle(closed); }
+    Observation observe() const override { return m_inner->observe(); }
+    void advance(int64_t steps, StepCounters& c) override {
+        m_inner->advance(steps, c);
+        if (c.step < m_from) return;
+        SimState s;
+        m_inner->store(s);
+        for (Vec3& v : s.particles.velocity) v = 2.0 * v;
+        m_inner->load(s);
+    }
+
+private:
+    std::unique_ptr<Backend> m_inner;
+    int64_t m_from;
+};
+
+}  // namespace
+
+// Energy growing in the closed, settling pile stops the run with the energies and the step
+// (without the fault the same scene settles and clogs under the same watchdog: e2e tests).
+TEST(HardCases, WatchdogStopsEnergyGrowthInTheSettlingPile) {
+    const SceneDesc s = load_scene(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml");
+    const SimParams prm = make_sim_params(s);
+    // the pour ends near step 13,200: heat from step 20,000, well inside the settle stage
+    ReplicaRun run(s, std::make_unique<HeatingBackend>(make_cpu_backend(derive_features(s), prm), 20000));
+    try {
+        run.run();
+        FAIL() << "the heated pile ran to its end";
+    } catch (const UnstableRun& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("energy of the closed pile grew"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("settle stage"), std::string::npos) << msg;
+        EXPECT_EQ(run.stage().stage, Stage::Settle);
+        std::printf("%s\n", msg.c_str());
+    }
+}
