@@ -1,0 +1,69 @@
+// The study results file's durability: rows come back from the journal when the HDF5 file is
+// behind, a torn last journal record (a kill in mid-write) is dropped, and a file or journal
+// of another study is refused.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/study_file.hpp"
+#include "study/study.hpp"
+
+using namespace hopper;
+
+namespace {
+
+StudyDesc smoke(const std::string& extra = "") {
+    return parse_study("scene: test_tiny_hopper.yaml\nreplicas: 4\n" + extra,
+                       HOPPER_SOURCE_DIR "/input/study.yaml");
+}
+
+ReplicaResult row(int configuration, int64_t replica) {
+    ReplicaResult r;
+    r.configuration = configuration;
+    r.replica = replica;
+    r.avalanche_size = 10 + replica;
+    return r;
+}
+
+TEST(StudyFile, JournalRowsSurviveATornRecordAndAStaleFile) {
+    const std::string path = (std::filesystem::temp_directory_path() / "hopper_study_file_test.h5").string();
+    const std::string journal = path + ".rank0.journal";
+    std::filesystem::remove(path);
+    std::filesystem::remove(journal);
+    const StudyDesc st = smoke();
+    {
+        // a long rewrite interval: the HDF5 file keeps only the empty table, the rows live in
+        // the journal, as after a kill between two rewrites
+        StudyFile f(path, st, 0, true, 1e9);
+        f.append(row(0, 0));
+        f.append(row(0, 2));
+    }
+    {
+        std::ofstream torn(journal, std::ios::binary | std::ios::app);
+        torn << "half a record";  // a kill in the middle of the next write
+    }
+    StudyFile again(path, st, 0, true, 1e9);
+    ASSERT_EQ(again.rows().size(), 2u);
+    EXPECT_TRUE(again.done(0, 0));
+    EXPECT_TRUE(again.done(0, 2));
+    EXPECT_FALSE(again.done(0, 1));
+    again.append(row(0, 1));
+    again.finish();
+    EXPECT_FALSE(std::filesystem::exists(journal)) << "finish() removes the journals";
+    StudyFile final_file(path, st, 0, true);
+    EXPECT_EQ(final_file.rows().size(), 3u) << "the rewritten HDF5 file holds every row";
+    final_file.finish();
+
+    // another study's file is refused with a message naming the file
+    try {
+        StudyFile other(path, smoke("seed: 2\n"), 0, true);
+        FAIL() << "a file of another study was accepted";
+    } catch (const RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("different study"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+}
+
+}  // namespace
