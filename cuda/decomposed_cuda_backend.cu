@@ -106,11 +106,8 @@ std::unique_ptr<DecomposedBackend> make_decomposed_cuda_backend(const Features& 
                                                                 const Comm& comm,
                                                                 const OwnershipMap& map,
                                                                 int rebalance_every) {
-    return dispatch_features(features, [&](auto fs) -> std::unique_ptr<DecomposedBackend> {
-        using FS = decltype(fs);
-        return std::make_unique<DecomposedBackendOf<FS, CudaLocal<FS>>>("cuda-decomposed", params,
-                                                                        comm, map, rebalance_every);
-    });
+    return make_decomposed_backend_of<CudaLocal>("cuda-decomposed", features, params, comm, map,
+                                                 rebalance_every);
 }
 
 }  // namespace hopper

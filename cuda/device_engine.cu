@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <numeric>
 #include <string>
 #include <type_traits>
 
@@ -465,12 +466,9 @@ DeviceEngine<FS>::DeviceEngine(const SimParams& shared, int slots, int64_t check
     m_scratch_vec.resize(P);
     m_scratch_real.resize(P);
     m_scratch_byte.resize(P);
-    {
-        std::vector<int64_t> ids(P);
-        for (std::size_t i = 0; i < P; ++i) ids[i] = static_cast<int64_t>(i % m_n);
-        m_id.upload(ids.data(), P, 0, m_stream);
-        synchronize();
-    }
+    m_id_order.resize(static_cast<std::size_t>(m_n));
+    std::iota(m_id_order.begin(), m_id_order.end(), int64_t(0));
+    for (int s = 0; s < slots; ++s) reset_ids(s);
     m_cell_start.resize(keys);
     m_cell_end.resize(keys);
     HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
@@ -548,6 +546,11 @@ DeviceView DeviceEngine<FS>::view() {
     const Real half_skin = m_shared.skin / 2;
     d.half_skin2 = half_skin * half_skin;
     return d;
+}
+
+template <class FS>
+void DeviceEngine<FS>::reset_ids(int slot) {
+    m_id.upload(m_id_order.data(), m_id_order.size(), static_cast<std::size_t>(slot * m_n), m_stream);
 }
 
 template <class FS>
@@ -872,9 +875,7 @@ void DeviceEngine<FS>::load_slot(int slot, const ParticleStore& p, const Contact
     m_radius.upload(radius.data(), n, base, m_stream);
     m_mass.upload(mass.data(), n, base, m_stream);
     m_state.upload(state.data(), n, base, m_stream);
-    std::vector<int64_t> ids(n);  // uploaded in id order
-    for (int64_t i = 0; i < n; ++i) ids[i] = i;
-    m_id.upload(ids.data(), n, base, m_stream);
+    reset_ids(slot);  // uploaded in id order
     m_exited.upload(exited.data(), n, base, m_stream);
     if constexpr (FS::kFriction) {
         m_w.upload(w.data(), n, base, m_stream);
@@ -1025,9 +1026,7 @@ void DeviceEngine<FS>::start_replica(int slot, const PourPlan& plan) {
     m_radius.upload(p.radius.data(), n, base, m_stream);
     m_mass.upload(p.mass.data(), n, base, m_stream);
     m_state.upload(state.data(), n, base, m_stream);
-    std::vector<int64_t> ids(n);  // uploaded in id order
-    for (int64_t i = 0; i < n; ++i) ids[i] = i;
-    m_id.upload(ids.data(), n, base, m_stream);
+    reset_ids(slot);  // uploaded in id order
     m_exited.upload(exited.data(), n, base, m_stream);
     if constexpr (FS::kFriction) {
         m_w.upload(p.omega.data(), n, base, m_stream);

@@ -92,6 +92,8 @@ private:
     DeviceView view();
     void launch_rebuild_kernels();
     void launch_forces(const DeviceView& d);
+    /// Slot `slot`'s id array back to id order (particles are uploaded by id).
+    void reset_ids(int slot);
     template <class T>
     void reorder(T* field, T* scratch);
     void abandon_capture(const std::exception& e);
@@ -124,6 +126,7 @@ private:
     DeviceBuffer<uint32_t> m_key, m_key_sorted;
     DeviceBuffer<int32_t> m_idx, m_idx_sorted, m_cell_start, m_cell_end;
     DeviceBuffer<int64_t> m_id, m_id_old;  ///< slot-local id at each position
+    std::vector<int64_t> m_id_order;       ///< 0 .. capacity-1 on the host (for reset_ids)
     DeviceBuffer<Vec3> m_scratch_vec;      ///< for moving fields into cell order
     DeviceBuffer<Real> m_scratch_real;
     DeviceBuffer<uint8_t> m_scratch_byte;

@@ -111,11 +111,8 @@ std::unique_ptr<DecomposedBackend> make_decomposed_cpu_backend(const Features& f
                                                                const Comm& comm,
                                                                const OwnershipMap& map,
                                                                int rebalance_every) {
-    return dispatch_features(features, [&](auto fs) -> std::unique_ptr<DecomposedBackend> {
-        using FS = decltype(fs);
-        return std::make_unique<DecomposedBackendOf<FS, CpuLocal<FS>>>("cpu-decomposed", params, comm,
-                                                                       map, rebalance_every);
-    });
+    return make_decomposed_backend_of<CpuLocal>("cpu-decomposed", features, params, comm, map,
+                                                rebalance_every);
 }
 
 }  // namespace hopper

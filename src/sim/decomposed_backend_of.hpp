@@ -1,6 +1,8 @@
 #pragma once
 #include <algorithm>
 #include <chrono>
+#include <memory>
+#include <string>
 #include <cstring>
 #include <numeric>
 #include <unordered_set>
@@ -315,5 +317,17 @@ private:
     DecompositionStats m_stats;
     mutable Local m_engine;
 };
+
+/// The decomposed backend with the `Local` of each feature set (CpuLocal, CudaLocal).
+template <template <class> class Local>
+std::unique_ptr<DecomposedBackend> make_decomposed_backend_of(const std::string& name,
+                                                              const Features& features,
+                                                              const SimParams& params, const Comm& comm,
+                                                              const OwnershipMap& map, int rebalance_every) {
+    return dispatch_features(features, [&](auto fs) -> std::unique_ptr<DecomposedBackend> {
+        using FS = decltype(fs);
+        return std::make_unique<DecomposedBackendOf<FS, Local<FS>>>(name, params, comm, map, rebalance_every);
+    });
+}
 
 }  // namespace hopper

@@ -124,6 +124,7 @@ void ReplicaRun::overlap_watchdog(Real deepest) const {
         const ParticleView view{p.position.data(), p.velocity.data(), nullptr, p.radius.data(),
                                 p.mass.data(), p.active.data(), p.id.data()};
         const bool closed = m_stage.baffle_closed;
+        const Features features = derive_features(m_scene);
         int listed = 0;
         for (std::size_t i = 0; i < p.size() && listed < 5; ++i) {
             const RowView row{state.rows.partner.data(), nullptr, state.rows.row_start[i], 1,
@@ -131,9 +132,9 @@ void ReplicaRun::overlap_watchdog(Real deepest) const {
             bool ghost_partner = false;  // a partner on another rank (index -1): skip the pairs
             for (int32_t e = 0; e < row.count; ++e) ghost_partner |= row.partner[row.begin + e] < 0;
             const RowView safe = ghost_partner ? RowView{nullptr, nullptr, 0, 1, 0} : row;
-            const Real r = m_params.funnel.cone_sin > 0
-                               ? max_overlap_ratio<FeatureSet<false, true>>(m_params.funnel, closed, view, i, safe)
-                               : max_overlap_ratio<FeatureSet<false, false>>(m_params.funnel, closed, view, i, safe);
+            const Real r = dispatch_features(features, [&](auto fs) {
+                return max_overlap_ratio<decltype(fs)>(m_params.funnel, closed, view, i, safe);
+            });
             if (!p.active[i] || r <= kMaxOverlapRatio) continue;
             culprits += fmt::format("\n  particle {} at ({:.6g}, {:.6g}, {:.6g}) m overlaps by {:.3g} of its radius",
                                     p.id[i], p.position[i].x, p.position[i].y, p.position[i].z, r);
