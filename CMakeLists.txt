@@ -109,6 +109,7 @@ add_library(hopper_core STATIC
   src/io/results_file.cpp
   src/io/snapshot_writer.cpp
   src/io/checkpoint.cpp
+  src/io/pool_image_file.cpp
   src/app/run_command.cpp
   src/app/info_command.cpp
   src/app/bench_command.cpp

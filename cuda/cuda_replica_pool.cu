@@ -30,25 +30,41 @@ public:
     std::string name() const override { return "cuda"; }
     int slots() const override { return m_engine.slots(); }
 
-    void run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result) override {
+    bool run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result,
+             const Suspension* suspension) override {
         const int R = m_engine.slots();
         std::vector<int64_t> job_of(R, -1);
-        std::vector<Clock::time_point> started(R);
+        std::vector<double> wall_before(R, 0);  // seconds spent on a slot's job before a resume
+        std::vector<Clock::time_point> started(R, Clock::now());
+        std::vector<bool> taken(jobs.size(), false);
         std::size_t next = 0;
         int busy = 0;
         auto fill = [&](int s) {
+            while (next < jobs.size() && taken[next]) ++next;
             if (next >= jobs.size()) return;
             start(s, jobs[next]);
+            taken[next] = true;
             job_of[s] = static_cast<int64_t>(next++);
+            wall_before[s] = 0;
             started[s] = Clock::now();
             ++busy;
         };
-        for (int s = 0; s < R; ++s) fill(s);
+        if (suspension && suspension->resume) {
+            busy = resume(*suspension->resume, jobs, job_of, wall_before, taken);
+            for (int s = 0; s < R; ++s)
+                if (job_of[s] < 0) fill(s);
+        } else {
+            for (int s = 0; s < R; ++s) fill(s);
+        }
         // host reads about every 1000 steps, on the check grid
         const int64_t every = m_base.check_every;
         const int64_t between_reads = every * std::max<int64_t>(1, (1000 + every - 1) / every);
         std::vector<cuda::SlotStatus> status;
         while (busy > 0) {
+            if (suspension && suspension->requested && suspension->requested()) {
+                suspension->save(image(jobs, job_of, wall_before, started));
+                return false;
+            }
             m_engine.advance(between_reads, true);
             m_engine.read_status(status);
             for (int s = 0; s < R; ++s) {
@@ -59,13 +75,15 @@ public:
                 const std::chrono::duration<double> wall = Clock::now() - started[s];
                 const ReplicaResult r = make_result(status[s].stage, job.scene->time_step,
                                                     job.scene->seed, job.replica,
-                                                    status[s].last.in_funnel, wall.count());
+                                                    status[s].last.in_funnel,
+                                                    wall_before[s] + wall.count());
                 job_of[s] = -1;
                 --busy;
                 on_result(job, r);
                 fill(s);
             }
         }
+        return true;
     }
 
     void load_all(const SimState& state, bool baffle_closed) override {
@@ -106,6 +124,54 @@ private:
         c.rules = make_stage_rules(scene, p);
         m_engine.set_config(s, c);
         m_engine.start_replica(s, Pourer(scene, job.replica).plan());
+    }
+
+    /// The replicas in flight: each slot's job and the whole engine.
+    PoolImage image(const std::vector<ReplicaJob>& jobs, const std::vector<int64_t>& job_of,
+                    const std::vector<double>& wall_before,
+                    const std::vector<Clock::time_point>& started) {
+        PoolImage out;
+        out.pool = name();
+        for (std::size_t s = 0; s < job_of.size(); ++s) {
+            PoolImage::Slot slot;
+            if (job_of[s] >= 0) {
+                const ReplicaJob& job = jobs[job_of[s]];
+                const std::chrono::duration<double> wall = Clock::now() - started[s];
+                slot = {job.configuration, job.replica, wall_before[s] + wall.count()};
+            }
+            out.slots.push_back(slot);
+        }
+        m_engine.save_image(out.device);
+        return out;
+    }
+
+    /// Loads a suspended pool's engine and gives each busy slot its job back; returns the
+    /// busy slots.
+    int resume(const PoolImage& in, const std::vector<ReplicaJob>& jobs,
+               std::vector<int64_t>& job_of, std::vector<double>& wall_before,
+               std::vector<bool>& taken) {
+        if (in.pool != name() || static_cast<int>(in.slots.size()) != m_engine.slots())
+            throw RunError("the saved replica pool (" + in.pool + ", " +
+                           std::to_string(in.slots.size()) + " slots) is not of this kind and size");
+        m_engine.load_image(in.device);
+        int busy = 0;
+        for (std::size_t s = 0; s < in.slots.size(); ++s) {
+            const PoolImage::Slot& slot = in.slots[s];
+            if (slot.configuration < 0) continue;
+            std::size_t k = 0;
+            while (k < jobs.size() && !(jobs[k].configuration == slot.configuration &&
+                                        jobs[k].replica == slot.replica))
+                ++k;
+            if (k == jobs.size() || taken[k])
+                throw RunError("the saved replica " + std::to_string(slot.replica) +
+                               " of configuration " + std::to_string(slot.configuration) +
+                               " is not among the replicas left to run");
+            taken[k] = true;
+            job_of[s] = static_cast<int64_t>(k);
+            wall_before[s] = slot.wall_seconds;
+            ++busy;
+        }
+        return busy;
     }
 
     /// The watchdog of ReplicaRun, on a slot's latest totals.

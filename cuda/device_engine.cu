@@ -773,16 +773,87 @@ void DeviceEngine<FS>::check_flags() {
 }
 
 template <class FS>
+template <class Self, class Fn>
+void DeviceEngine<FS>::visit_buffers(Self& e, bool with_scratch, Fn&& fn) {
+    fn("x", e.m_x);
+    fn("v", e.m_v);
+    fn("w", e.m_w);
+    fn("f", e.m_f);
+    fn("t", e.m_t);
+    fn("ref", e.m_ref);
+    fn("wall", e.m_wall);
+    fn("radius", e.m_radius);
+    fn("mass", e.m_mass);
+    fn("state", e.m_state);
+    fn("exited", e.m_exited);
+    for (int k = 0; k < 2; ++k) {
+        const std::string b = std::to_string(k);
+        fn("partner" + b, e.m_partner[k]);
+        fn("count" + b, e.m_count[k]);
+        fn("history" + b, e.m_history[k]);
+    }
+    fn("key", e.m_key);
+    fn("idx", e.m_idx);
+    fn("cell_start", e.m_cell_start);
+    fn("cell_end", e.m_cell_end);
+    fn("id", e.m_id);
+    fn("config", e.m_config);
+    fn("status", e.m_status);
+    fn("accum", e.m_accum);
+    fn("control", e.m_control);
+    fn("layer_end", e.m_layer_end);
+    if (!with_scratch) return;
+    fn("key_sorted", e.m_key_sorted);
+    fn("idx_sorted", e.m_idx_sorted);
+    fn("id_old", e.m_id_old);
+    fn("sort_temp", e.m_sort_temp);
+    fn("scratch_vec", e.m_scratch_vec);
+    fn("scratch_real", e.m_scratch_real);
+    fn("scratch_byte", e.m_scratch_byte);
+}
+
+template <class FS>
 std::size_t DeviceEngine<FS>::device_bytes() const {
-    std::size_t b = m_x.bytes() + m_v.bytes() + m_w.bytes() + m_f.bytes() + m_t.bytes() +
-                    m_ref.bytes() + m_wall.bytes() + m_radius.bytes() + m_mass.bytes() +
-                    m_state.bytes() + m_exited.bytes() + m_key.bytes() + m_key_sorted.bytes() +
-                    m_idx.bytes() + m_idx_sorted.bytes() + m_cell_start.bytes() +
-                    m_cell_end.bytes() + m_sort_temp.bytes() + m_layer_end.bytes();
-    for (int k = 0; k < 2; ++k) b += m_partner[k].bytes() + m_count[k].bytes() + m_history[k].bytes();
-    b += m_id.bytes() + m_id_old.bytes() + m_scratch_vec.bytes() + m_scratch_real.bytes() +
-         m_scratch_byte.bytes();
+    std::size_t b = 0;
+    visit_buffers(*this, true, [&](const std::string&, const auto& buffer) { b += buffer.bytes(); });
     return b;
+}
+
+template <class FS>
+void DeviceEngine<FS>::save_image(Image& out) {
+    out.clear();
+    visit_buffers(*this, false, [&](const std::string& name, auto& buffer) {
+        std::vector<uint8_t> bytes(buffer.bytes());
+        if (!bytes.empty())
+            HOPPER_CUDA_CHECK(cudaMemcpyAsync(bytes.data(), buffer.data(), bytes.size(),
+                                              cudaMemcpyDeviceToHost, m_stream));
+        out.emplace_back(name, std::move(bytes));
+    });
+    std::vector<uint8_t> host(sizeof m_exits_seen);
+    std::memcpy(host.data(), &m_exits_seen, sizeof m_exits_seen);
+    out.emplace_back("host_exits_seen", std::move(host));
+    synchronize();
+}
+
+template <class FS>
+void DeviceEngine<FS>::load_image(const Image& in) {
+    std::map<std::string, const std::vector<uint8_t>*> by_name;
+    for (const auto& [name, bytes] : in) by_name[name] = &bytes;
+    auto find = [&](const std::string& name, std::size_t bytes) {
+        const auto it = by_name.find(name);
+        if (it == by_name.end() || it->second->size() != bytes)
+            throw RunError("the saved replica pool does not fit this one (its buffer '" + name +
+                           "' is missing or of another size)");
+        return it->second->data();
+    };
+    std::memcpy(&m_exits_seen, find("host_exits_seen", sizeof m_exits_seen), sizeof m_exits_seen);
+    visit_buffers(*this, false, [&](const std::string& name, auto& buffer) {
+        const uint8_t* bytes = find(name, buffer.bytes());
+        if (buffer.bytes() > 0)
+            HOPPER_CUDA_CHECK(cudaMemcpyAsync(buffer.data(), bytes, buffer.bytes(),
+                                              cudaMemcpyHostToDevice, m_stream));
+    });
+    synchronize();
 }
 
 // ---- decomposition ----------------------------------------------------------------------------

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <exception>
 #include <map>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "cuda/device_buffer.hpp"
@@ -88,7 +90,18 @@ public:
     /// Bytes of device memory held.
     std::size_t device_bytes() const;
 
+    /// The whole engine as named bytes: every device buffer but the scratch space, and the
+    /// host's exit count (waits for the device). An engine of the same shape that loads it
+    /// continues bit for bit: a suspended replica pool resumes this way.
+    using Image = std::vector<std::pair<std::string, std::vector<uint8_t>>>;
+    void save_image(Image& out);
+    /// Throws RunError when the image is of an engine of another shape.
+    void load_image(const Image& in);
+
 private:
+    /// fn(name, buffer) for every device buffer; the scratch space only `with_scratch`.
+    template <class Self, class Fn>
+    static void visit_buffers(Self& self, bool with_scratch, Fn&& fn);
     DeviceView view();
     void launch_rebuild_kernels();
     void launch_forces(const DeviceView& d);

@@ -1,29 +1,39 @@
 #!/usr/bin/env bash
-# A study on the device machine, resumable across calls (the device tool runs it from the
+# A study on the device machine, continued across calls (the device tool runs it from the
 # repository root; what is under $OUT comes back):
-#   STUDY=input/studies/flat_orifice_200.yaml MINUTES=8 bash tools/device_study.sh
-# builds (CUDA, Release), copies an earlier results file and journal from `carried/` into $OUT
-# if present (carry them with the call to continue a study), runs `hopper study` on the GPU
-# into $OUT and stops it with SIGKILL after MINUTES (the results file stays readable and every
-# finished row is in it or in the journal), then prints the progress and the report.
+#   STUDY=input/studies/flat_orifice_200.yaml MINUTES=8 POOL=32 bash tools/device_study.sh
+# builds (CUDA, Release) into build-gpu/, runs `hopper study` on the GPU with its files in
+# build-gpu/study/ (kept while the machine stays warm) and suspends it with SIGTERM after
+# MINUTES: the replicas in flight are saved there (`<results>.rank0.inflight.h5`) and the next
+# call on the same machine continues them. The results file and its journal are copied to $OUT
+# after each call; when the machine was given back in between, a results file carried in
+# `carried/` (carry it with the call) is the starting point, and the replicas that were in
+# flight start again with the same seeds. Then it prints the progress and makes the report.
 set -uo pipefail
 OUT=${OUT:-device-out}
 STUDY=${STUDY:?name the study file}
 MINUTES=${MINUTES:-8}
+POOL=${POOL:-32}
 name=$(basename "$STUDY" .yaml)
-mkdir -p "$OUT"
+work=build-gpu/study
+mkdir -p "$OUT" "$work"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
-cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON \
-    -DDEM_SKIP_GPU_TESTS=OFF -DDEM_ENABLE_MPI=OFF > "$OUT/build.log" 2>&1 &&
-    cmake --build build-gpu -j 16 --target hopper >> "$OUT/build.log" 2>&1 || { tail -30 "$OUT/build.log"; exit 1; }
-for f in carried/"$name".h5 carried/"$name".h5.rank0.journal; do
-    [[ -f "$f" ]] && cp "$f" "$OUT/"
-done
+# a build folder already configured (by tools/device_check.sh in the same call) is reused
+[[ -f build-gpu/CMakeCache.txt ]] || cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF > "$OUT/build.log" 2>&1
+cmake --build build-gpu -j 16 --target hopper >> "$OUT/build.log" 2>&1 || { tail -30 "$OUT/build.log"; exit 1; }
+if [[ ! -f "$work/$name.h5" ]]; then
+    for f in carried/"$name".h5 carried/"$name".h5.rank0.journal; do
+        [[ -f "$f" ]] && cp "$f" "$work/"
+    done
+fi
 t0=$SECONDS
-timeout -s KILL "$((MINUTES * 60))" build-gpu/hopper study "$STUDY" --backend cuda \
-    --out "$OUT/$name.h5" --progress-every 60 2> "$OUT/progress.log"
-echo "hopper study: rc=$? after $((SECONDS - t0)) s (137 = stopped by the time limit; resume it)"
+timeout -s TERM -k 120 "$((MINUTES * 60))" build-gpu/hopper study "$STUDY" --backend cuda \
+    --pool-size "$POOL" --out "$work/$name.h5" --progress-every 60 2> "$OUT/progress.log"
+echo "hopper study: rc=$? after $((SECONDS - t0)) s (0: done, 4: suspended; run again to continue)"
 tail -n 12 "$OUT/progress.log"
+ls -la "$work"
+for f in "$work/$name.h5" "$work/$name.h5.rank0.journal"; do [[ -f "$f" ]] && cp "$f" "$OUT/"; done
 python3 tools/report "$OUT/$name.h5" --out "$OUT/figures" --bootstrap 200 > /dev/null 2>&1 &&
     tar -czf "$OUT/figures.tar.gz" -C "$OUT" figures && rm -rf "$OUT/figures"
 ls -la "$OUT"

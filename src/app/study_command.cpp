@@ -1,12 +1,15 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <csignal>
+#include <optional>
 #include <cmath>
 #include <filesystem>
 #include <map>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "io/pool_image_file.hpp"
 #include "io/study_file.hpp"
 #include "sim/backend_factory.hpp"
 #include "study/study.hpp"
@@ -16,6 +19,21 @@ namespace hopper {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// Set by SIGTERM or SIGINT: the replica pool saves its replicas in flight and returns. A
+/// second signal ends the program at once (the handler puts the default one back).
+volatile std::sig_atomic_t g_suspend_requested = 0;
+
+void request_suspension(int signal) {
+    g_suspend_requested = 1;
+    std::signal(signal, SIG_DFL);
+}
+
+void install_suspend_handlers() {
+    g_suspend_requested = 0;
+    std::signal(SIGTERM, request_suspension);
+    std::signal(SIGINT, request_suspension);
+}
 
 /// Per configuration: replicas done / total, replicas per hour in this session, ETA, the mean
 /// avalanche size of the clogged replicas with its standard error, and the censored count.
@@ -86,29 +104,69 @@ int study_command(const StudyOptions& o) {
     if (writer && !file.rows().empty())
         fmt::print(stderr, "resuming {}: {} replicas already done\n", out, file.rows().size());
 
-    // the replicas not done yet, dealt out to the ranks by index; every rank sees the same list
+    // The replicas not done yet. Replica-major order (replica 0 of every configuration, then
+    // replica 1, ...) keeps a partial study balanced over its configurations; each replica
+    // belongs to rank (its index in that order) mod ranks, whatever is done already, so a
+    // resumed rank gets back the replicas it had in flight.
     std::map<std::string, std::vector<ReplicaJob>> groups;  // by replica pool
+    std::map<std::string, int64_t> group_size;              // the rank's replicas, done or not
     std::vector<std::string> group_order;
     std::map<const SceneDesc*, int> config_of;
     int64_t index = 0;
-    for (const StudyConfiguration& c : st.configurations) {
-        config_of[&c.scene] = c.index;
-        for (int64_t r = 0; r < st.replicas; ++r) {
-            if (file.done(c.index, r)) continue;
+    for (int64_t r = 0; r < st.replicas; ++r) {
+        for (const StudyConfiguration& c : st.configurations) {
+            config_of[&c.scene] = c.index;
             if (index++ % comm.size() != comm.rank()) continue;
             const std::string key = pool_key(c.scene);
-            if (!groups.count(key)) group_order.push_back(key);
-            groups[key].push_back({&c.scene, static_cast<uint32_t>(r)});
+            if (!group_size.count(key)) group_order.push_back(key);
+            ++group_size[key];
+            if (file.done(c.index, r)) continue;
+            groups[key].push_back({&c.scene, static_cast<uint32_t>(r), c.index});
         }
     }
+
+    // replicas in flight saved by a suspended run of this study on this rank
+    const std::string inflight = fmt::format("{}.rank{}.inflight.h5", out, comm.rank());
+    auto fingerprint = [&](const std::string& key) {
+        return fmt::format("study {:016x}, backend {}, pool {}", file.study_hash(), o.backend, key);
+    };
+    std::optional<PoolImage> saved;
+    std::string saved_key;
+    if (std::filesystem::exists(inflight)) {
+        std::string why;
+        for (const std::string& key : group_order) {
+            if ((saved = read_pool_image(inflight, fingerprint(key), why))) {
+                saved_key = key;
+                break;
+            }
+        }
+        if (saved)
+            fmt::print(stderr, "continuing the replicas in flight saved in {}\n", inflight);
+        else
+            fmt::print(stderr, "ignoring {} ({}): its replicas start again\n", inflight,
+                       why.empty() ? "no replica pool of this study" : why);
+        std::filesystem::remove(inflight);  // in memory now; a later suspension writes anew
+    }
+    install_suspend_handlers();
+
     auto last_report = Clock::now();
+    bool suspended = false;
     for (const std::string& key : group_order) {
         const std::vector<ReplicaJob>& jobs = groups[key];
+        if (jobs.empty()) continue;
+        const PoolImage* resume = saved && key == saved_key ? &*saved : nullptr;
+        const int64_t wanted = o.pool_size > 0 ? o.pool_size : 1024;
         const int slots = kind == BackendKind::Cpu ? 1
-                          : o.pool_size > 0        ? std::min<int>(o.pool_size, jobs.size())
-                                                   : std::min<int>(jobs.size(), 1024);
+                          : resume ? static_cast<int>(resume->slots.size())
+                                   : static_cast<int>(std::min<int64_t>(jobs.size(), wanted));
         auto pool = make_replica_pool(kind, *jobs.front().scene, std::max(1, slots));
-        pool->run(jobs, [&](const ReplicaJob& job, const ReplicaResult& result) {
+        Suspension suspension;
+        suspension.resume = resume;
+        suspension.requested = [] { return g_suspend_requested != 0; };
+        suspension.save = [&](const PoolImage& image) {
+            write_pool_image(inflight, fingerprint(key), image);
+        };
+        const bool finished = pool->run(jobs, [&](const ReplicaJob& job, const ReplicaResult& result) {
             ReplicaResult r = result;
             r.configuration = config_of.at(job.scene);
             file.append(r);
@@ -117,17 +175,28 @@ int study_command(const StudyOptions& o) {
                 progress.report(file.rows());
                 last_report = Clock::now();
             }
-        });
+        }, &suspension);
+        if (!finished) {
+            suspended = true;
+            break;
+        }
     }
     if (!writer) file.finish();
     comm.barrier();  // every rank's journal is complete
+    const int64_t total = st.replicas * static_cast<int64_t>(st.configurations.size());
     if (writer) {
         file.finish();
         if (!o.quiet) progress.report(file.rows());
-        fmt::print("study done: {} configurations x {} replicas; results in {}\n",
-                   st.configurations.size(), st.replicas, out);
+        if (!suspended)
+            fmt::print("study done: {} configurations x {} replicas; results in {}\n",
+                       st.configurations.size(), st.replicas, out);
     }
-    return kExitOk;
+    if (!suspended) return kExitOk;
+    if (writer)
+        fmt::print("study suspended: {} of {} replicas done, in {}; the replicas in flight are saved "
+               "in {}; run the same command to continue\n",
+               file.rows().size(), total, out, inflight);
+    return kExitSuspended;
 }
 
 }  // namespace hopper

@@ -31,6 +31,13 @@ public:
 };
 
 /// Exit codes of the hopper program.
-enum ExitCode : int { kExitOk = 0, kExitRunError = 1, kExitUsage = 2, kExitScene = 3 };
+/// kExitSuspended: a study stopped on SIGTERM or SIGINT with its replicas in flight saved.
+enum ExitCode : int {
+    kExitOk = 0,
+    kExitRunError = 1,
+    kExitUsage = 2,
+    kExitScene = 3,
+    kExitSuspended = 4
+};
 
 }  // namespace hopper

@@ -1,9 +1,14 @@
+#include <chrono>
+
+#include "core/error.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 
 namespace hopper {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 /// The CPU's replica pool: one replica after another, each through ReplicaRun (the threads
 /// work inside a replica). It gives the reference rows the CUDA pool is compared with.
@@ -15,13 +20,58 @@ public:
     std::string name() const override { return "cpu"; }
     int slots() const override { return m_slots; }
 
-    void run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result) override {
-        for (const ReplicaJob& job : jobs) {
+    bool run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result,
+             const Suspension* suspension) override {
+        // a suspended replica goes first, from its snapshot
+        const PoolImage* image = suspension ? suspension->resume : nullptr;
+        std::size_t resumed = jobs.size();
+        if (image && !image->replicas.empty()) {
+            const PoolImage::Slot& slot = image->slots.at(0);
+            for (std::size_t k = 0; k < jobs.size() && resumed == jobs.size(); ++k)
+                if (jobs[k].configuration == slot.configuration && jobs[k].replica == slot.replica)
+                    resumed = k;
+            if (resumed == jobs.size())
+                throw RunError("the suspended replica " + std::to_string(slot.replica) +
+                               " of configuration " + std::to_string(slot.configuration) +
+                               " is not among the replicas left to run");
+        }
+        std::vector<std::size_t> order;
+        if (resumed < jobs.size()) order.push_back(resumed);
+        for (std::size_t k = 0; k < jobs.size(); ++k)
+            if (k != resumed) order.push_back(k);
+
+        for (const std::size_t k : order) {
+            const ReplicaJob& job = jobs[k];
+            if (suspension && suspension->requested && suspension->requested()) {
+                suspension->save(PoolImage{name(), {PoolImage::Slot{}}, {}, {}});
+                return false;
+            }
             const SceneDesc& scene = *job.scene;
             ReplicaRun run(scene, make_cpu_backend(derive_features(scene), make_sim_params(scene)),
                            job.replica);
-            on_result(job, run.run());
+            double before = 0;  // wall seconds spent before the suspension
+            if (k == resumed) {
+                run.restore(image->replicas[0].stage, image->replicas[0].state);
+                before = image->slots[0].wall_seconds;
+            }
+            const Clock::time_point start = Clock::now();
+            RunHooks hooks;
+            if (suspension && suspension->requested)
+                hooks.suspend = [&](const StageState& stage, const Backend& backend) {
+                    if (!suspension->requested()) return false;
+                    const std::chrono::duration<double> wall = Clock::now() - start;
+                    PoolImage out{name(), {{job.configuration, job.replica, before + wall.count()}}, {}, {}};
+                    out.replicas.push_back({stage, {}});
+                    backend.store(out.replicas[0].state);
+                    suspension->save(out);
+                    return true;
+                };
+            ReplicaResult row = run.run(hooks);
+            if (run.stage().stage != Stage::Done) return false;
+            row.wall_seconds += before;
+            on_result(job, row);
         }
+        return true;
     }
 
     void load_all(const SimState& state, bool baffle_closed) override {

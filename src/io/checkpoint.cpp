@@ -11,58 +11,45 @@ namespace {
 constexpr int64_t kCheckpointFormat = 1;
 }
 
-void write_checkpoint(const std::string& path, const SceneDesc& scene, const StageState& s,
-                      const SimState& state) {
-    const std::string tmp = path + ".tmp";
-    {
-        H5Handle f = h5_create_file(tmp);
-        h5_write_attribute(f, "format", kCheckpointFormat);
-        h5_write_string_attribute(f, "scene_text", scene.text);
-        h5_write_attribute(f, "stage", static_cast<int64_t>(s.stage));
-        h5_write_attribute(f, "step", s.counters.step);
-        h5_write_attribute(f, "exits", s.counters.exits);
-        h5_write_attribute(f, "last_exit_step", s.counters.last_exit_step);
-        h5_write_attribute(f, "rebuilds", s.counters.rebuilds);
-        h5_write_attribute(f, "inserted", s.inserted);
-        h5_write_attribute(f, "pour_end_step", s.pour_end_step);
-        h5_write_attribute(f, "open_step", s.open_step);
-        h5_write_attribute(f, "exits_at_open", s.exits_at_open);
-        h5_write_attribute(f, "baffle_closed", static_cast<int64_t>(s.baffle_closed));
-        h5_write_attribute(f, "settled", static_cast<int64_t>(s.settled));
-        h5_write_attribute(f, "reason", static_cast<int64_t>(s.reason));
-        const ParticleStore& p = state.particles;
-        h5_write_attribute(f, "rotation", static_cast<int64_t>(p.rotation));
-        H5Handle g = h5_open_or_create_group(f, "particles");
-        h5_write(g, "id", p.id);
-        h5_write(g, "position", p.position);
-        h5_write(g, "velocity", p.velocity);
-        h5_write(g, "force", p.force);
-        h5_write(g, "radius", p.radius);
-        h5_write(g, "mass", p.mass);
-        h5_write(g, "active", p.active);
-        h5_write(g, "exited", p.exited);
-        if (p.rotation) {
-            h5_write(g, "omega", p.omega);
-            h5_write(g, "torque", p.torque);
-            h5_write(g, "wall_history", p.wall_history);
-        }
-        H5Handle c = h5_open_or_create_group(f, "contacts");
-        h5_write(c, "row_start", state.rows.row_start);
-        h5_write(c, "partner_id", state.rows.partner_id);
-        h5_write(c, "history", state.rows.history);
+void write_replica_snapshot(hid_t f, const ReplicaSnapshot& snapshot) {
+    const StageState& s = snapshot.stage;
+    h5_write_attribute(f, "stage", static_cast<int64_t>(s.stage));
+    h5_write_attribute(f, "step", s.counters.step);
+    h5_write_attribute(f, "exits", s.counters.exits);
+    h5_write_attribute(f, "last_exit_step", s.counters.last_exit_step);
+    h5_write_attribute(f, "rebuilds", s.counters.rebuilds);
+    h5_write_attribute(f, "inserted", s.inserted);
+    h5_write_attribute(f, "pour_end_step", s.pour_end_step);
+    h5_write_attribute(f, "open_step", s.open_step);
+    h5_write_attribute(f, "exits_at_open", s.exits_at_open);
+    h5_write_attribute(f, "baffle_closed", static_cast<int64_t>(s.baffle_closed));
+    h5_write_attribute(f, "settled", static_cast<int64_t>(s.settled));
+    h5_write_attribute(f, "reason", static_cast<int64_t>(s.reason));
+    const ParticleStore& p = snapshot.state.particles;
+    h5_write_attribute(f, "rotation", static_cast<int64_t>(p.rotation));
+    H5Handle g = h5_open_or_create_group(f, "particles");
+    h5_write(g, "id", p.id);
+    h5_write(g, "position", p.position);
+    h5_write(g, "velocity", p.velocity);
+    h5_write(g, "force", p.force);
+    h5_write(g, "radius", p.radius);
+    h5_write(g, "mass", p.mass);
+    h5_write(g, "active", p.active);
+    h5_write(g, "exited", p.exited);
+    if (p.rotation) {
+        h5_write(g, "omega", p.omega);
+        h5_write(g, "torque", p.torque);
+        h5_write(g, "wall_history", p.wall_history);
     }
-    std::filesystem::rename(tmp, path);
+    H5Handle c = h5_open_or_create_group(f, "contacts");
+    const ContactRows& rows = snapshot.state.rows;
+    h5_write(c, "row_start", rows.row_start);
+    h5_write(c, "partner_id", rows.partner_id);
+    h5_write(c, "history", rows.history);
 }
 
-Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene) {
-    if (!std::filesystem::exists(path)) throw RunError("checkpoint " + path + " does not exist");
-    H5Handle f = h5_open_file(path, false);
-    if (h5_read_int_attribute(f, "format") != kCheckpointFormat)
-        throw RunError(path + " was written by an incompatible version of hopper");
-    if (h5_read_string_attribute(f, "scene_text") != scene.text)
-        throw RunError(path + " is a checkpoint of a different scene (the scene text differs); "
-                              "restart with the scene file it was written for");
-    Checkpoint ck;
+ReplicaSnapshot read_replica_snapshot(hid_t f, const std::string& where) {
+    ReplicaSnapshot ck;
     StageState& s = ck.stage;
     s.stage = static_cast<Stage>(h5_read_int_attribute(f, "stage"));
     s.counters.step = h5_read_int_attribute(f, "step");
@@ -97,8 +84,31 @@ Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene) {
     ck.state.rows.partner_id = h5_read_ints(c, "partner_id");
     ck.state.rows.history = h5_read_vec3(c, "history");
     if (ck.state.rows.row_start.size() != p.size() + 1)
-        throw RunError(path + " is damaged: contact rows do not match the particles");
+        throw RunError(where + " is damaged: contact rows do not match the particles");
     return ck;
+}
+
+void write_checkpoint(const std::string& path, const SceneDesc& scene, const StageState& s,
+                      const SimState& state) {
+    const std::string tmp = path + ".tmp";
+    {
+        H5Handle f = h5_create_file(tmp);
+        h5_write_attribute(f, "format", kCheckpointFormat);
+        h5_write_string_attribute(f, "scene_text", scene.text);
+        write_replica_snapshot(f, ReplicaSnapshot{s, state});
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene) {
+    if (!std::filesystem::exists(path)) throw RunError("checkpoint " + path + " does not exist");
+    H5Handle f = h5_open_file(path, false);
+    if (h5_read_int_attribute(f, "format") != kCheckpointFormat)
+        throw RunError(path + " was written by an incompatible version of hopper");
+    if (h5_read_string_attribute(f, "scene_text") != scene.text)
+        throw RunError(path + " is a checkpoint of a different scene (the scene text differs); "
+                              "restart with the scene file it was written for");
+    return read_replica_snapshot(f, path);
 }
 
 }  // namespace hopper

@@ -1,8 +1,11 @@
 #pragma once
+#include <hdf5.h>
+
 #include <string>
 
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
+#include "sim/pool_image.hpp"
 #include "sim/replica_run.hpp"
 
 namespace hopper {
@@ -15,12 +18,14 @@ namespace hopper {
 void write_checkpoint(const std::string& path, const SceneDesc& scene, const StageState& stage,
                       const SimState& state);
 
-struct Checkpoint {
-    StageState stage;
-    SimState state;
-};
+using Checkpoint = ReplicaSnapshot;
 
 /// Reads a checkpoint written for this scene; refuses one written for another scene.
 Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene);
+
+/// A replica's stage state and particles under an HDF5 file or group (a checkpoint's body; a
+/// suspended CPU pool keeps its replica this way too). `where` names it in errors.
+void write_replica_snapshot(hid_t group, const ReplicaSnapshot& snapshot);
+ReplicaSnapshot read_replica_snapshot(hid_t group, const std::string& where);
 
 }  // namespace hopper

@@ -42,6 +42,8 @@ public:
     void finish();
 
     const std::string& path() const { return m_path; }
+    /// The fingerprint of the study text (what its journals and files are checked against).
+    uint64_t study_hash() const { return m_study_hash; }
 
 private:
     void read_existing();

@@ -7,6 +7,7 @@
 
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
+#include "sim/pool_image.hpp"
 #include "sim/replica_result.hpp"
 
 namespace hopper {
@@ -16,6 +17,7 @@ namespace hopper {
 struct ReplicaJob {
     const SceneDesc* scene = nullptr;
     uint32_t replica = 0;
+    int configuration = 0;  ///< the job's configuration in a study (names it in a PoolImage)
 };
 
 /// Runs many replicas, each through its own stage machine to its own end (design.md "Replica
@@ -29,8 +31,12 @@ public:
     virtual std::string name() const = 0;
     /// Replicas advanced at the same time.
     virtual int slots() const = 0;
-    /// Runs every job; `on_result` is called as each one ends (in the order they end).
-    virtual void run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result) = 0;
+    /// Runs every job; `on_result` is called as each one ends (in the order they end). With a
+    /// `suspension`, the replicas in flight of its image are continued first (they must be
+    /// among `jobs`), and once it is requested the pool hands the image of the replicas then
+    /// in flight to suspension->save and returns false; true when every job has ended.
+    virtual bool run(const std::vector<ReplicaJob>& jobs, const ResultFn& on_result,
+                     const Suspension* suspension = nullptr) = 0;
 
     /// For benchmarks: every slot gets a copy of `state`, and advance_all steps them all
     /// (no stage machine) and returns once the steps are done.

@@ -200,6 +200,7 @@ ReplicaResult ReplicaRun::run(const RunHooks& hooks) {
             hooks.on_snapshot(m_stage, *m_backend);
         if (hooks.on_check) hooks.on_check(m_stage, m_last);
         if (hooks.on_checkpoint && m_stage.stage != Stage::Done) hooks.on_checkpoint(m_stage, *m_backend);
+        if (hooks.suspend && m_stage.stage != Stage::Done && hooks.suspend(m_stage, *m_backend)) break;
     }
     const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
     return make_result(m_stage, m_scene.time_step, m_scene.seed, m_replica,

@@ -21,6 +21,9 @@ struct RunHooks {
     std::function<void(const StageState&, const Backend&)> on_snapshot;
     /// Asked at each check whether to write a checkpoint now.
     std::function<void(const StageState&, const Backend&)> on_checkpoint;
+    /// Asked at each check, last: returning true stops run() early (stage() is then not Done
+    /// and the returned row is no result; the caller has saved what it needs to continue).
+    std::function<bool(const StageState&, const Backend&)> suspend;
 };
 
 /// One replica of a scene from pour to clog (study.md "Procedure of one replica"): pour

@@ -8,7 +8,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <optional>
+#include <string>
 
+#include "io/pool_image_file.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 #include "test_support.hpp"
@@ -139,6 +142,59 @@ TEST_P(BackendTest, PoolRowsDependOnlyOnTheReplica) {
     auto single = make_replica_pool(kind(), s, 1);
     single->run({jobs[2]}, [&](const ReplicaJob&, const ReplicaResult& r) { test::expect_same_row(r, rows[2]); });
     for (uint32_t r = 0; r < 2; ++r) test::expect_same_row(rows[r], cpu_row(s, r));
+}
+
+// A pool stopped mid-replica hands over an image of its replicas in flight (here through the
+// file `hopper study` keeps it in); a new pool continues from it and the rows equal those of an
+// uninterrupted run. The host looks at the replicas (polls) in proportion to the steps taken, so
+// the two parts together may not poll much more than the uninterrupted run: a pool that ignored
+// the image and started its replicas over would.
+TEST_P(BackendTest, SuspendedPoolContinuesItsReplicas) {
+    const SceneDesc s = tiny_hopper();
+    std::vector<ReplicaJob> jobs;
+    for (uint32_t r = 0; r < 3; ++r) jobs.push_back({&s, r, 0});
+    auto run_pool = [&](const std::vector<ReplicaJob>& todo, const PoolImage* resume,
+                        int64_t stop_at_poll, std::map<uint32_t, ReplicaResult>& rows,
+                        PoolImage* saved) {
+        int64_t polls = 0;
+        Suspension suspension;
+        suspension.resume = resume;
+        suspension.requested = [&] { return ++polls == stop_at_poll; };
+        suspension.save = [&](const PoolImage& image) { *saved = image; };
+        auto pool = make_replica_pool(kind(), s, 2);
+        const bool finished = pool->run(todo, [&](const ReplicaJob& j, const ReplicaResult& r) {
+            EXPECT_TRUE(rows.emplace(j.replica, r).second) << "replica " << j.replica << " twice";
+        }, &suspension);
+        EXPECT_EQ(finished, stop_at_poll < 0 || polls < stop_at_poll);
+        return polls;
+    };
+    std::map<uint32_t, ReplicaResult> reference, rows;
+    PoolImage image;
+    const int64_t whole = run_pool(jobs, nullptr, -1, reference, nullptr);
+    ASSERT_EQ(reference.size(), jobs.size());
+    const int64_t stop = whole / 2;
+    ASSERT_GT(stop, 4) << "too few polls to stop in the middle";
+    const int64_t first = run_pool(jobs, nullptr, stop, rows, &image);
+    ASSERT_LT(rows.size(), jobs.size());
+    int busy = 0;
+    for (const PoolImage::Slot& slot : image.slots) busy += slot.configuration >= 0;
+    ASSERT_GT(busy, 0) << "no replica was in flight";
+
+    const std::string path = ::testing::TempDir() + "/suspended_pool_" + backend_name(kind()) + ".h5";
+    write_pool_image(path, "test", image);
+    std::string why;
+    const std::optional<PoolImage> back = read_pool_image(path, "test", why);
+    ASSERT_TRUE(back.has_value()) << why;
+    EXPECT_FALSE(read_pool_image(path, "another study", why).has_value());
+    EXPECT_FALSE(why.empty());
+
+    std::vector<ReplicaJob> left;
+    for (const ReplicaJob& j : jobs)
+        if (!rows.count(j.replica)) left.push_back(j);
+    const int64_t second = run_pool(left, &*back, -1, rows, nullptr);
+    ASSERT_EQ(rows.size(), jobs.size());
+    for (const auto& [replica, row] : reference) test::expect_same_row(rows.at(replica), row);
+    EXPECT_LE(first + second, whole + 2) << "the continued pool did the suspended work again";
 }
 
 std::vector<BackendKind> backends() {

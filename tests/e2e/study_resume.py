@@ -1,7 +1,9 @@
 """The smoke study end to end, and resumability: run it uninterrupted; run it again into another
 file, kill -9 it once rows are in its journal and a replica is in flight, check the file is
 readable, start the same command again, and compare: the resumed file must hold the rows of
-the uninterrupted one (all fields but the wall time), and no journal may be left.
+the uninterrupted one (all fields but the wall time), and no journal may be left. Then the
+same with SIGTERM, which suspends the study: exit code 4, the replica in flight saved beside
+the results, continued from there by the next run, which must again give the reference rows.
 
     study_resume.py HOPPER STUDY WORKDIR
 """
@@ -33,17 +35,26 @@ with h5py.File(full, "r") as f:
     expected = int(f.attrs["replicas_per_configuration"]) * len(f["configurations"])
 assert len(reference) == expected, (len(reference), expected)
 
+
+def interrupt(out, sig):
+    """Starts the study into `out`, sends `sig` once a row is journaled and the next replica is
+    in flight; returns the exit code and the rows readable in the file afterwards."""
+    journal = out + ".rank0.journal"
+    p = subprocess.Popen([hopper, "study", study, "--out", out, "--quiet", "--threads", "1"])
+    deadline = time.time() + 300
+    while (not os.path.exists(journal) or os.path.getsize(journal) == 0) and time.time() < deadline:
+        time.sleep(0.05)
+    assert os.path.getsize(journal) > 0, "no row was journaled"
+    time.sleep(1.5)  # the next replica is in flight
+    p.send_signal(sig)
+    code = p.wait()
+    readable = rows(out)
+    assert len(readable) < expected, "the study finished before it was stopped; nothing was tested"
+    return code, readable
+
+
 journal = cut + ".rank0.journal"
-p = subprocess.Popen([hopper, "study", study, "--out", cut, "--quiet", "--threads", "1"])
-deadline = time.time() + 300
-while (not os.path.exists(journal) or os.path.getsize(journal) == 0) and time.time() < deadline:
-    time.sleep(0.05)
-assert os.path.getsize(journal) > 0, "no row was journaled"
-time.sleep(1.5)  # the next replica is in flight
-p.send_signal(signal.SIGKILL)
-p.wait()
-before = rows(cut)  # readable after the kill
-assert len(before) < expected, "the study finished before it was killed; nothing was tested"
+_, before = interrupt(cut, signal.SIGKILL)
 
 subprocess.run([hopper, "study", study, "--out", cut, "--quiet", "--threads", "1"], check=True)
 after = rows(cut)
@@ -51,3 +62,20 @@ assert after == reference, "the resumed study's rows differ from the uninterrupt
 assert not os.path.exists(journal), "the journal was left behind"
 print(f"killed with {len(before)} of {expected} rows readable in the file; resumed: all "
       f"{len(after)} rows equal to the uninterrupted run's")
+
+term = os.path.join(work, "suspended.h5")
+inflight = term + ".rank0.inflight.h5"
+for path in (term, term + ".rank0.journal", inflight):
+    if os.path.exists(path):
+        os.remove(path)
+code, before = interrupt(term, signal.SIGTERM)
+assert code == 4, f"a study stopped by SIGTERM exits with 4 (suspended), not {code}"
+assert os.path.exists(inflight), "the suspended study saved no replica in flight"
+resumed = subprocess.run([hopper, "study", study, "--out", term, "--threads", "1"],
+                         capture_output=True, text=True)
+assert resumed.returncode == 0, resumed.stderr
+assert "continuing the replicas in flight" in resumed.stderr, resumed.stderr
+assert rows(term) == reference, "the suspended and continued study's rows differ"
+assert not os.path.exists(inflight), "the saved replicas in flight were left behind"
+print(f"suspended with {len(before)} of {expected} rows done and a replica in flight; continued "
+      f"from the saved state: all rows equal to the uninterrupted run's")
