@@ -4,7 +4,7 @@
 #   STUDY=input/studies/flat_orifice_200.yaml MINUTES=8 POOL=32 bash tools/device_study.sh
 # builds (CUDA, Release) into build-gpu/, runs `hopper study` on the GPU with its files in
 # build-gpu/study/ (kept while the machine stays warm) and suspends it with SIGTERM after
-# MINUTES: the replicas in flight are saved there (`<results>.rank0.inflight.h5`) and the next
+# MINUTES (or LIMIT_S seconds): the replicas in flight are saved there (`<results>.rank0.inflight.h5`) and the next
 # call on the same machine continues them. The results file and its journal are copied to $OUT
 # after each call; when the machine was given back in between, a results file carried in
 # `carried/` (carry it with the call) is the starting point, and the replicas that were in
@@ -28,7 +28,7 @@ if [[ ! -f "$work/$name.h5" ]]; then
     done
 fi
 t0=$SECONDS
-timeout -s TERM -k 120 "$((MINUTES * 60))" build-gpu/hopper study "$STUDY" --backend cuda \
+timeout -s TERM -k 120 "${LIMIT_S:-$((MINUTES * 60))}" build-gpu/hopper study "$STUDY" --backend cuda \
     --pool-size "$POOL" --out "$work/$name.h5" --progress-every 60 2> "$OUT/progress.log"
 echo "hopper study: rc=$? after $((SECONDS - t0)) s (0: done, 4: suspended; run again to continue)"
 tail -n 12 "$OUT/progress.log"
