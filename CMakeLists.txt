@@ -113,6 +113,7 @@ add_library(hopper_core STATIC
   src/app/run_command.cpp
   src/app/info_command.cpp
   src/app/bench_command.cpp
+  src/app/accuracy_bench.cpp
   src/app/study_command.cpp
   mpi/ownership_map.cpp
   mpi/halo_plan.cpp

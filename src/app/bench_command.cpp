@@ -237,6 +237,7 @@ int bench_decomposition(const BenchOptions& o) {
 
 int bench_command(const BenchOptions& o) {
     if (o.decomposition) return bench_decomposition(o);
+    if (o.accuracy) return bench_accuracy(o);
     const SceneDesc base = load_scene(o.scene);
     const BackendKind kind = parse_backend(o.backend);
     const std::string pile_path = o.pile.empty()

@@ -31,8 +31,14 @@ struct BenchOptions {
     std::string backend = "cpu";
     std::vector<int> replicas = {1, 8, 64, 256, 1024};  ///< pool sizes (CUDA)
     bool decomposition = false;  ///< time the domain decomposition over the MPI ranks
+    bool accuracy = false;       ///< the accuracy-versus-cost table (accuracy_bench.cpp)
+    std::vector<double> dt_fractions = {0.1, 0.25, 0.5, 1.0};  ///< of the Rayleigh time
+    std::vector<double> stiffness_scales = {1, 0.1, 0.01};     ///< young_modulus_scale
+    double reference_dt_fraction = 0.05;
+    std::string csv;             ///< the accuracy table also as CSV
 };
 int bench_command(const BenchOptions& options);
+int bench_accuracy(const BenchOptions& options);
 
 struct StudyOptions {
     std::string study;

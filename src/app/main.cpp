@@ -54,6 +54,15 @@ int main(int argc, char** argv) {
     bench_cmd->add_flag("--decomposition", bench.decomposition,
                         "time one scene decomposed over the MPI ranks (run under mpirun), with "
                         "slabs and with the METIS map, from a lattice pile");
+    bench_cmd->add_flag("--accuracy", bench.accuracy,
+                        "accuracy against cost: time step and stiffness settings against the "
+                        "small-time-step reference (impacts, oblique impact, settled pile)");
+    bench_cmd->add_option("--dt-fractions", bench.dt_fractions, "time steps to compare, in t_R");
+    bench_cmd->add_option("--stiffness-scales", bench.stiffness_scales,
+                          "young_modulus_scale values to compare");
+    bench_cmd->add_option("--reference-dt", bench.reference_dt_fraction,
+                          "the reference time step, in t_R");
+    bench_cmd->add_option("--csv", bench.csv, "also write the accuracy table to this CSV file");
     bench_cmd->add_option("--scene", bench.scene, "scene to benchmark")->check(CLI::ExistingFile);
     bench_cmd->add_option("--threads", bench.threads, "thread counts to compare");
     bench_cmd->add_option("--steps", bench.steps, "timed steps per measurement");
