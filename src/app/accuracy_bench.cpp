@@ -77,28 +77,31 @@ struct ContactRecord {
     SimState after;              ///< once the contact has opened
 };
 
-/// Steps one at a time until the first contact opens again; `overlap` of a state.
+/// Steps one at a time until the first contact opens again; `overlap` of a state. The contact
+/// time is found between steps: the overlap's zero crossings interpolated linearly at both ends.
 template <class Overlap>
 ContactRecord record_contact(Backend& backend, double dt, Overlap overlap) {
     ContactRecord out;
     StepCounters c;
-    bool touched = false;
     int64_t steps = 0;
+    double previous = 0, opened_at = 0;  // the overlap one step earlier; the crossing into contact
     for (int64_t k = 0; k < 2000000; ++k) {
         backend.advance(1, c);
         SimState st;
         backend.store(st);
         const ParticleStore& p = st.particles;
-        if (overlap(p) > 0) {
-            touched = true;
-            ++steps;
+        const double now = overlap(p);
+        if (now > 0) {
+            if (steps++ == 0) opened_at = k - now / (now - previous);
             out.fn.push_back(p.force[0].z);
             out.ft.push_back(p.force[0].x);
-        } else if (touched) {
-            out.contact_time = steps * dt;
+        } else if (steps > 0) {
+            const double closed_at = k - 1 + previous / (previous - now);
+            out.contact_time = (closed_at - opened_at) * dt;
             out.after = std::move(st);
             return out;
         }
+        previous = now;
     }
     throw RunError("accuracy benchmark: an impact never ended");
 }
@@ -183,13 +186,22 @@ settle:
     const auto t0 = std::chrono::steady_clock::now();
     const ReplicaResult r = run.run();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    SimState st;
-    run.backend().store(st);
+    // the total force averaged over 10 ms after settling: the pile's remaining vibration
+    // averages out, what stays is force the walls do not carry
+    Backend& backend = run.backend();
+    StepCounters c = run.stage().counters;
+    const int64_t chunk = 100, chunks = static_cast<int64_t>(std::ceil(0.01 / scene.time_step / chunk));
     Vec3 total{};
     double weight = 0;
-    for (std::size_t i = 0; i < st.particles.size(); ++i) {
-        total = total + st.particles.force[i];
-        weight += st.particles.mass[i] * scene.gravity;
+    for (int64_t k = 0; k < chunks; ++k) {
+        backend.advance(chunk, c);
+        SimState st;
+        backend.store(st);
+        weight = 0;
+        for (std::size_t i = 0; i < st.particles.size(); ++i) {
+            total = total + st.particles.force[i] * (1.0 / double(chunks));
+            weight += st.particles.mass[i] * scene.gravity;
+        }
     }
     return {norm(total) / weight, 1e6 * wall / (double(r.steps) * scene.count), r.steps};
 }
@@ -203,11 +215,11 @@ struct Outcome {
 
 const std::vector<double> kSpeeds = {0.05, 0.2, 0.5, 1.0, 2.0};
 
-Outcome measure(const Setting& s, BackendKind kind) {
+Outcome measure(const Setting& s, BackendKind kind, bool with_pile) {
     Outcome o;
     for (const double v : kSpeeds) o.head_on.push_back(head_on(s, v, kind));
     o.oblique = oblique(s, kind);
-    o.pile = pile(s, kind);
+    if (with_pile) o.pile = pile(s, kind);
     o.dt = impact_scene(s, "    - {position: [0, 0, 0.01]}\n").time_step;
     return o;
 }
@@ -227,7 +239,7 @@ int bench_accuracy(const BenchOptions& o) {
                "spheres settled in the closed funnel\n",
                fmt::join(kSpeeds, ", "));
     std::fflush(stdout);
-    const Outcome ref = measure(reference, kind);
+    const Outcome ref = measure(reference, kind, o.accuracy_pile);
     std::FILE* csv = o.csv.empty() ? nullptr : std::fopen(o.csv.c_str(), "w");
     if (!o.csv.empty() && !csv) throw RunError("cannot write " + o.csv);
     if (csv)
@@ -243,7 +255,7 @@ int bench_accuracy(const BenchOptions& o) {
             if (fraction != reference.dt_fraction || stiffness != 1) settings.push_back({fraction, stiffness});
     for (const Setting& s : settings) {
         const double fraction = s.dt_fraction, stiffness = s.stiffness;
-        const Outcome m = &s == &settings.front() ? ref : measure(s, kind);
+        const Outcome m = &s == &settings.front() ? ref : measure(s, kind, o.accuracy_pile);
         double e_err = 0, tc_err = 0, shape_err = 0;
         for (std::size_t k = 0; k < kSpeeds.size(); ++k) {
             e_err = std::max(e_err, relative(m.head_on[k].restitution, ref.head_on[k].restitution));

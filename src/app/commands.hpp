@@ -36,6 +36,7 @@ struct BenchOptions {
     std::vector<double> stiffness_scales = {1, 0.1, 0.01};     ///< young_modulus_scale
     double reference_dt_fraction = 0.05;
     std::string csv;             ///< the accuracy table also as CSV
+    bool accuracy_pile = true;   ///< the settled-pile probe (and with it the cost column)
 };
 int bench_command(const BenchOptions& options);
 int bench_accuracy(const BenchOptions& options);

@@ -44,6 +44,8 @@ public:
 
     const StageState& stage() const { return m_stage; }
     const Backend& backend() const { return *m_backend; }
+    /// For measurements after the run (the stage machine no longer drives it).
+    Backend& backend() { return *m_backend; }
     Real time() const { return m_stage.counters.step * m_scene.time_step; }
 
     static const Comm& serial_comm();

@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/results_file.hpp"
@@ -161,4 +164,36 @@ TEST(Cli, RestartFromTheCheckpointGivesTheSameRow) {
     const Output wrong = run_hopper("run " HOPPER_SOURCE_DIR "/input/small_hopper.yaml --quiet --restart " + ck.string());
     EXPECT_EQ(wrong.code, kExitRunError);
     EXPECT_NE(wrong.text.find("different scene"), std::string::npos) << wrong.text;
+}
+
+// The accuracy benchmark's impact probes on a small grid: its CSV has one row per setting, and
+// the errors against the reference shrink with the time step and stay within a few percent at
+// the study's dt ~ 1 t_R (restitution; the contact time of the 2 m/s impact, 5 steps long, within
+// 20 %).
+TEST(Cli, AccuracyBenchErrorsShrinkWithTheTimeStep) {
+    const fs::path csv = temp_dir() / "accuracy.csv";
+    const Output o = run_hopper("bench --accuracy --reference-dt 0.25 --dt-fractions 0.5 1 "
+                                "--stiffness-scales 1 --no-pile --csv " + csv.string());
+    ASSERT_EQ(o.code, 0) << o.text;
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    ASSERT_NE(line.find("restitution_error"), std::string::npos) << line;
+    std::map<double, std::vector<double>> rows;  // dt fraction -> the numeric fields
+    while (std::getline(in, line)) {
+        std::stringstream fields(line);
+        std::string f;
+        std::vector<double> v;
+        for (int k = 0; std::getline(fields, f, ','); ++k)
+            if (k >= 2) v.push_back(std::stod(f));
+        rows[v.at(0)] = v;
+    }
+    ASSERT_EQ(rows.size(), 3u) << o.text;
+    // fields from dt_fraction: 0 dt_fraction, 1 scale, 2 dt, 3 restitution, 4 contact time
+    EXPECT_EQ(rows.at(0.25)[3], 0.0);
+    EXPECT_GT(rows.at(0.5)[3], 0.0);
+    EXPECT_LT(rows.at(0.5)[3], rows.at(1.0)[3]);
+    EXPECT_LT(rows.at(0.5)[4], rows.at(1.0)[4]);
+    EXPECT_LT(rows.at(1.0)[3], 0.05);
+    EXPECT_LT(rows.at(1.0)[4], 0.20);
 }
