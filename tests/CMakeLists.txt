@@ -37,7 +37,8 @@ hopper_test(validation_tests LABEL validation SOURCES
   validation/test_chung_ooi.cpp
   validation/test_hard_cases.cpp)
 hopper_test(backend_tests LABEL backend SOURCES
-  backend/test_backends.cpp)
+  backend/test_backends.cpp
+  backend/test_hard_cases_on_backends.cpp)
 if(DEM_SKIP_GPU_TESTS)
   target_compile_definitions(backend_tests PRIVATE HOPPER_SKIP_GPU_TESTS)
 endif()

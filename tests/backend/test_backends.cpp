@@ -1,6 +1,5 @@
 // One test body for every backend (design.md "Tests"): each test runs on the CPU backend and,
-// in a CUDA build, on the CUDA backend, and compares with the CPU reference. Without a GPU the
-// CUDA instances fail, unless the build was configured with DEM_SKIP_GPU_TESTS=ON (CI).
+// in a CUDA build, on the CUDA backend, and compares with the CPU reference.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <string>
 
 #include "io/pool_image_file.hpp"
+#include "backend_fixture.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 #include "test_support.hpp"
@@ -20,19 +20,7 @@ using namespace hopper;
 
 namespace {
 
-class BackendTest : public ::testing::TestWithParam<BackendKind> {
-protected:
-    void SetUp() override {
-        if (GetParam() != BackendKind::Cuda || cuda_device_count() > 0) return;
-#ifdef HOPPER_SKIP_GPU_TESTS
-        GTEST_SKIP() << "no GPU; skipped because the build has DEM_SKIP_GPU_TESTS=ON";
-#else
-        FAIL() << "this CUDA build finds no GPU; run it on a machine with one, or configure "
-                  "with -DDEM_SKIP_GPU_TESTS=ON to skip these tests";
-#endif
-    }
-    BackendKind kind() const { return GetParam(); }
-};
+class BackendTest : public test::PerBackend {};
 
 /// A small clogging hopper (the e2e tests' tiny scene).
 SceneDesc tiny_hopper() { return load_scene(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml"); }
@@ -197,13 +185,7 @@ TEST_P(BackendTest, SuspendedPoolContinuesItsReplicas) {
     EXPECT_LE(first + second, whole + 2) << "the continued pool did the suspended work again";
 }
 
-std::vector<BackendKind> backends() {
-    std::vector<BackendKind> b{BackendKind::Cpu};
-    if (cuda_compiled()) b.push_back(BackendKind::Cuda);
-    return b;
-}
-
-INSTANTIATE_TEST_SUITE_P(Backends, BackendTest, ::testing::ValuesIn(backends()),
-                         [](const auto& info) { return std::string(backend_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(Backends, BackendTest, ::testing::ValuesIn(test::compiled_backends()),
+                         test::backend_test_name);
 
 }  // namespace

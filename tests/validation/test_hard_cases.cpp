@@ -1,5 +1,6 @@
-// Hard cases that must stay numerically stable (accuracy issue): impacts far faster than the
-// pour's at the study's dt = 5e-7 s, and particles on the edges where two wall pieces meet.
+// Hard cases that must stay numerically stable (accuracy issue): particles on the edges where
+// two wall pieces meet, the overlap measure and the energy watchdog (the fast impacts and the
+// overlap watchdog run on every backend: tests/backend/test_hard_cases_on_backends.cpp).
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
@@ -12,71 +13,6 @@
 #include "test_support.hpp"
 
 using namespace hopper;
-
-namespace {
-
-/// Study spheres (d = 1 mm, E = 70 GPa, e = 0.8, mu = 0.2) at relative speed v: a head-on pair
-/// or one sphere onto the baffle plane, started `phase` x v dt before touching.
-SceneDesc fast_impact(bool pair, Real v, Real phase) {
-    const Real gap = 1e-7 + phase * v * 5e-7;
-    std::string list;
-    if (pair)
-        list = fmt::format("    - {{position: [{}, 0, 10 d], velocity: [{}, 0, 0]}}\n"
-                           "    - {{position: [{}, 0, 10 d], velocity: [{}, 0, 0]}}\n",
-                           -5e-4 - gap / 2, v / 2, 5e-4 + gap / 2, -v / 2);
-    else
-        list = fmt::format("    - {{position: [0, 0, {}], velocity: [0, 0, {}]}}\n", 5e-4 + gap, -v);
-    return test::scene(test::study_particles_yaml(0.8) + R"(funnel:
-  diameter: 20 d
-  orifice_diameter: 6 d
-gravity: 0
-time_step: 5.0e-7
-stages: [pour]
-pour:
-  mode: given
-  particles:
-)" + list);
-}
-
-}  // namespace
-
-// 1, 5 and 10 m/s (up to ten times the pour's impacts; 10 m/s leaves 3.8 steps per collision)
-// between particles and on a wall at dt = 5e-7 s, over 8 entry phases each: every value stays
-// finite, no energy is created (restitution <= 1), the overlap stays below 2 % of the radius
-// (Hertz: 1.2 % at 10 m/s), and the restitution stays within 0.1 of the set 0.8.
-TEST(HardCases, FastImpactsAtTheStudyTimeStepStayStable) {
-    for (const bool pair : {true, false})
-        for (const Real v : {1.0, 5.0, 10.0}) {
-            Real lo = 2, hi = 0, deepest = 0;
-            for (int k = 0; k < 8; ++k) {
-                test::Engine e(fast_impact(pair, v, (k + 0.5) / 8));
-                bool touched = false;
-                for (int s = 0; s < 20000; ++s) {
-                    e.advance(1);
-                    const SimState st = e.state();
-                    const ParticleStore& p = st.particles;
-                    const Real overlap = pair ? 1e-3 - norm(p.position[1] - p.position[0]) : 5e-4 - p.position[0].z;
-                    ASSERT_TRUE(std::isfinite(overlap) && std::isfinite(norm(p.velocity[0])));
-                    deepest = std::max(deepest, overlap);
-                    if (overlap > 0) touched = true;
-                    else if (touched) {
-                        const Real out = pair ? p.velocity[1].x - p.velocity[0].x : p.velocity[0].z;
-                        lo = std::min(lo, out / v);
-                        hi = std::max(hi, out / v);
-                        break;
-                    }
-                }
-                ASSERT_TRUE(touched);
-            }
-            SCOPED_TRACE(fmt::format("{} at {} m/s", pair ? "pair" : "wall", v));
-            std::printf("%s at %g m/s: restitution %.4f .. %.4f, deepest overlap %.3g R\n",
-                        pair ? "pair" : "wall", v, lo, hi, deepest / 5e-4);
-            EXPECT_LE(hi, 1.0) << "energy was created";
-            EXPECT_GE(lo, 0.7);
-            EXPECT_LE(hi, 0.9);
-            EXPECT_LT(deepest, 0.02 * 5e-4);
-        }
-}
 
 namespace {
 
@@ -162,23 +98,6 @@ TEST(HardCases, OverlapRatioSeesPairsAndWalls) {
     const ParticleView q{low, v, nullptr, radius, mass, active, nullptr};
     EXPECT_NEAR((max_overlap_ratio<FeatureSet<false, false>>(prm.funnel, true, q, 0, RowView{nullptr, nullptr, 0, 1, 0})),
                 0.2, 1e-12);
-}
-
-// A pile far too soft for its weight (E = 5 kPa): its contacts sink past 10 % of a radius and
-// the watchdog stops the run, naming the limit and the particles.
-TEST(HardCases, WatchdogStopsAContactThatGoesTooDeep) {
-    SceneDesc s = test::lattice_pile();
-    s = test::scene(std::string(s.text).replace(s.text.find("young_modulus: 0.7e9"), 20, "young_modulus: 5.0e3"));
-    ReplicaRun run(s, make_cpu_backend(derive_features(s), make_sim_params(s)));
-    try {
-        run.run();
-        FAIL() << "the soft pile ran to its end";
-    } catch (const UnstableRun& e) {
-        const std::string msg = e.what();
-        EXPECT_NE(msg.find("overlaps by"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("of a particle radius, beyond the limit 0.1"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("particle "), std::string::npos) << msg;
-    }
 }
 
 namespace {
