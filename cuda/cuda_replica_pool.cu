@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "cuda/device_engine.hpp"
 #include "sim/backend_factory.hpp"
+#include "sim/closed_energy_watchdog.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_run.hpp"
 
@@ -37,12 +38,14 @@ public:
         std::vector<double> wall_before(R, 0);  // seconds spent on a slot's job before a resume
         std::vector<Clock::time_point> started(R, Clock::now());
         std::vector<bool> taken(jobs.size(), false);
+        std::vector<ClosedEnergyWatchdog> energy(R, ClosedEnergyWatchdog(m_base, m_params.energy_unit));
         std::size_t next = 0;
         int busy = 0;
         auto fill = [&](int s) {
             while (next < jobs.size() && taken[next]) ++next;
             if (next >= jobs.size()) return;
             start(s, jobs[next]);
+            energy[s] = ClosedEnergyWatchdog(*jobs[next].scene, m_params.energy_unit);
             taken[next] = true;
             job_of[s] = static_cast<int64_t>(next++);
             wall_before[s] = 0;
@@ -71,6 +74,12 @@ public:
                 if (job_of[s] < 0) continue;
                 const ReplicaJob& job = jobs[job_of[s]];
                 watchdog(status[s], job);
+                const Observation& o = status[s].last;
+                const std::string grew = energy[s].look(status[s].stage, o.kinetic_energy, o.potential_energy, o.active);
+                if (!grew.empty())
+                    throw UnstableRun("replica " + std::to_string(job.replica) + " of " + job.scene->path +
+                                      " went unstable by step " + std::to_string(status[s].stage.counters.step) +
+                                      " (settle stage): " + grew + "; reduce time_step (see hopper info)");
                 if (status[s].running) continue;
                 const std::chrono::duration<double> wall = Clock::now() - started[s];
                 const ReplicaResult r = make_result(status[s].stage, job.scene->time_step,

@@ -57,7 +57,7 @@ ReplicaRun::ReplicaRun(const SceneDesc& scene, std::unique_ptr<Backend> backend,
                        const Comm& comm)
     : m_scene(scene), m_backend(std::move(backend)), m_replica(replica), m_comm(comm),
       m_plan(Pourer(scene, replica).plan()), m_params(make_sim_params(scene)),
-      m_rules(make_stage_rules(scene, m_params)) {
+      m_rules(make_stage_rules(scene, m_params)), m_energy_watchdog(scene, m_params.energy_unit) {
     SimState initial;
     initial.particles.rotation = derive_features(scene).friction;
     m_plan.append_layer(0, initial.particles);
@@ -148,27 +148,13 @@ void ReplicaRun::overlap_watchdog(Real deepest) const {
         m_stage.counters.step, time(), stage_name(m_stage.stage), deepest, kMaxOverlapRatio, culprits));
 }
 
-/// While the pile settles nothing enters or leaves and the baffle is closed: kinetic plus
-/// potential energy can only fall, except for elastic energy the contacts give back, which is
-/// at most the kinetic energy they took in. A rise beyond the previous check's kinetic energy
-/// plus a tenth of m g d per particle is energy from nowhere: the run stops.
+/// Energy from nowhere in the closed, settling pile (ClosedEnergyWatchdog) stops the run.
 void ReplicaRun::closed_system_watchdog(int64_t kinetic, int64_t potential, int64_t active) {
-    if (m_stage.stage != Stage::Settle) {
-        m_closed_energy_valid = false;
-        return;
-    }
-    const Real unit = m_params.energy_unit;
-    const Real ke = kinetic * unit, energy = ke + potential * unit * kPotentialUnits;
-    const Real slack = m_closed_kinetic + 0.1 * active * m_scene.particle_mass() * m_scene.gravity * m_scene.diameter;
-    if (m_closed_energy_valid && energy > m_closed_energy + slack)
-        throw UnstableRun(fmt::format(
-            "the run went unstable at step {} (t = {:.6f} s, settle stage): the energy of the closed "
-            "pile grew from {:.6g} J to {:.6g} J within {} steps (more than the {:.3g} J the contacts "
-            "could give back); reduce time_step (see hopper info)",
-            m_stage.counters.step, time(), m_closed_energy, energy, m_scene.check_every, slack));
-    m_closed_energy = energy;
-    m_closed_kinetic = ke;
-    m_closed_energy_valid = true;
+    const std::string grew = m_energy_watchdog.look(m_stage, kinetic, potential, active);
+    if (!grew.empty())
+        throw UnstableRun(fmt::format("the run went unstable at step {} (t = {:.6f} s, settle "
+                                      "stage): {}; reduce time_step (see hopper info)",
+                                      m_stage.counters.step, time(), grew));
 }
 
 void ReplicaRun::check(Observation& obs) {

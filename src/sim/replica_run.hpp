@@ -6,6 +6,7 @@
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
+#include "sim/closed_energy_watchdog.hpp"
 #include "sim/comm.hpp"
 #include "sim/stage_machine.hpp"
 #include "sim/pour.hpp"
@@ -67,8 +68,7 @@ private:
     SimParams m_params;  ///< the scene's derived limits and units (energy unit, speed limit)
     StageRules m_rules;
     Observation m_last{};
-    bool m_closed_energy_valid = false;  ///< the settle stage's last energy (closed_system_watchdog)
-    Real m_closed_energy = 0, m_closed_kinetic = 0;
+    ClosedEnergyWatchdog m_energy_watchdog;
 };
 
 /// The stage rules of a scene (shared by every backend's stage machine).
