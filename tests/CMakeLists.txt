@@ -62,6 +62,11 @@ if(DEBIAN_PYTHON3)
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_report.py
                    ${PROJECT_SOURCE_DIR}/tools/report ${CMAKE_CURRENT_BINARY_DIR}/tools_report)
   set_tests_properties(tools_report_recovers_known_answers PROPERTIES LABELS tools)
+  # tools/invariance tells a same-distribution variant from a shifted one
+  add_test(NAME tools_invariance_tells_same_from_shifted
+           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_invariance.py
+                   ${PROJECT_SOURCE_DIR}/tools/invariance ${CMAKE_CURRENT_BINARY_DIR}/tools_invariance)
+  set_tests_properties(tools_invariance_tells_same_from_shifted PROPERTIES LABELS tools)
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py

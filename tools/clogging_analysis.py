@@ -1,10 +1,14 @@
 """Statistics of clogging studies (shared/docs/study.md, "Analysis the study needs").
 
-Pure functions on avalanche sizes; tools/report draws the figures and writes the tables.
+Functions on avalanche sizes and the loader of results files; tools/report draws the figures
+and writes the tables, tools/invariance compares configurations.
 Censored replicas (no clog before the time limit, or the funnel emptied) are never counted as
 clogs: every statistic of the avalanche size uses the clogged replicas only, and the censored
 fraction is reported beside it.
 """
+from collections import defaultdict
+
+import h5py
 import numpy as np
 from scipy import optimize
 
@@ -112,3 +116,24 @@ def fit_critical_angle(theta, clogged, total):
     best = min((optimize.minimize(nll, [start + d, np.log(w)], method="Nelder-Mead")
                 for d in (-5, 0, 5) for w in (0.5, 2, 5)), key=lambda r: r.fun)
     return float(best.x[0]), float(np.exp(best.x[1]))
+
+
+def load(paths):
+    """Configurations (dicts) and, per configuration, the clogged sizes and the censored count.
+    Several files of the same study (e.g. split runs) are merged by configuration index."""
+    configs, sizes, censored = {}, defaultdict(list), defaultdict(int)
+    for path in paths:
+        with h5py.File(path, "r") as f:
+            for c in f["configurations"][...]:
+                k = int(c["index"])
+                label = f["scenes"][str(k)].attrs["label"]
+                configs[k] = dict(index=k, D=c["orifice_diameter"] / c["diameter"],
+                                  theta=float(c["cone_angle"]), N=int(c["particles"]),
+                                  label=label.decode() if isinstance(label, bytes) else str(label))
+            for r in f["results"][...]:
+                k = int(r["configuration"])
+                if r["censored"]:
+                    censored[k] += 1
+                else:
+                    sizes[k].append(int(r["avalanche_size"]))
+    return configs, {k: np.array(v, dtype=np.int64) for k, v in sizes.items()}, censored
