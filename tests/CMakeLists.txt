@@ -29,7 +29,8 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_ownership_map.cpp
   unit/test_scene.cpp
   unit/test_study.cpp
-  unit/test_study_file.cpp)
+  unit/test_study_file.cpp
+  unit/test_closed_energy_watchdog.cpp)
 hopper_test(validation_tests LABEL validation SOURCES
   validation/test_impacts.cpp
   validation/test_energy.cpp

@@ -8,7 +8,9 @@ namespace hopper {
 
 std::string ClosedEnergyWatchdog::look(const StageState& stage, int64_t kinetic, int64_t potential,
                                        int64_t active) {
-    if (stage.stage != Stage::Settle) {
+    // The look at the check that ended the pour (the GPU pool reads the stage after that
+    // check's update) is from before the last layer entered: not yet the closed pile.
+    if (stage.stage != Stage::Settle || stage.pour_end_step == stage.counters.step) {
         m_valid = false;
         return {};
     }
