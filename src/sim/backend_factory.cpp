@@ -61,11 +61,11 @@ std::unique_ptr<DecomposedBackend> make_decomposed_backend(BackendKind kind, con
     return make_decomposed_cpu_backend(features, params, comm, map, rebalance_every);
 }
 
-void select_gpu_of_rank(int rank) {
+void select_gpu_of_rank([[maybe_unused]] int rank) {
+#ifdef HOPPER_WITH_CUDA  // without CUDA there is no GPU to pick
     const int gpus = cuda_device_count();
     if (gpus == 0) return;
     if (const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_RANK")) rank = std::atoi(local);
-#ifdef HOPPER_WITH_CUDA
     cuda_runtime_set_device(rank % gpus);
 #endif
 }
