@@ -45,7 +45,7 @@ public:
             while (next < jobs.size() && taken[next]) ++next;
             if (next >= jobs.size()) return;
             start(s, jobs[next]);
-            energy[s] = ClosedEnergyWatchdog(*jobs[next].scene, m_params.energy_unit);
+            energy[s].reset();
             taken[next] = true;
             job_of[s] = static_cast<int64_t>(next++);
             wall_before[s] = 0;
@@ -73,13 +73,7 @@ public:
             for (int s = 0; s < R; ++s) {
                 if (job_of[s] < 0) continue;
                 const ReplicaJob& job = jobs[job_of[s]];
-                watchdog(status[s], job);
-                const Observation& o = status[s].last;
-                const std::string grew = energy[s].look(status[s].stage, o.kinetic_energy, o.potential_energy, o.active);
-                if (!grew.empty())
-                    throw UnstableRun("replica " + std::to_string(job.replica) + " of " + job.scene->path +
-                                      " went unstable by step " + std::to_string(status[s].stage.counters.step) +
-                                      " (settle stage): " + grew + "; reduce time_step (see hopper info)");
+                watchdog(status[s], job, energy[s]);
                 if (status[s].running) continue;
                 const std::chrono::duration<double> wall = Clock::now() - started[s];
                 const ReplicaResult r = make_result(status[s].stage, job.scene->time_step,
@@ -167,14 +161,11 @@ private:
         for (std::size_t s = 0; s < in.slots.size(); ++s) {
             const PoolImage::Slot& slot = in.slots[s];
             if (slot.configuration < 0) continue;
-            std::size_t k = 0;
-            while (k < jobs.size() && !(jobs[k].configuration == slot.configuration &&
-                                        jobs[k].replica == slot.replica))
-                ++k;
-            if (k == jobs.size() || taken[k])
-                throw RunError("the saved replica " + std::to_string(slot.replica) +
-                               " of configuration " + std::to_string(slot.configuration) +
-                               " is not among the replicas left to run");
+            const std::size_t k = job_index(jobs, slot);
+            if (taken[k])
+                throw RunError("the saved replica pool is damaged: replica " +
+                               std::to_string(slot.replica) + " of configuration " +
+                               std::to_string(slot.configuration) + " is in two slots");
             taken[k] = true;
             job_of[s] = static_cast<int64_t>(k);
             wall_before[s] = slot.wall_seconds;
@@ -183,25 +174,27 @@ private:
         return busy;
     }
 
-    /// The watchdog of ReplicaRun, on a slot's latest totals.
-    void watchdog(const cuda::SlotStatus& st, const ReplicaJob& job) const {
+    /// The watchdogs of ReplicaRun, on a slot's latest totals (`energy`: the slot's
+    /// closed-system energy rule, fed at each status read).
+    void watchdog(const cuda::SlotStatus& st, const ReplicaJob& job, ClosedEnergyWatchdog& energy) const {
         const Observation& o = st.last;
+        const std::string where = "replica " + std::to_string(job.replica) + " of " + job.scene->path +
+                                  " went unstable by step " + std::to_string(st.stage.counters.step);
         if (o.max_overlap > kMaxOverlapRatio)
-            throw UnstableRun("replica " + std::to_string(job.replica) + " of " + job.scene->path +
-                              " went unstable by step " + std::to_string(st.stage.counters.step) +
-                              ": a contact overlaps by " + std::to_string(o.max_overlap) +
+            throw UnstableRun(where + ": a contact overlaps by " + std::to_string(o.max_overlap) +
                               " of a radius (limit " + std::to_string(kMaxOverlapRatio) +
                               "); the material is too soft for its load or time_step too large "
                               "(see hopper info)");
-        if (o.nonfinite == 0 && o.escaped == 0 && o.max_speed <= m_params.speed_limit) return;
-        throw UnstableRun(
-            "replica " + std::to_string(job.replica) + " of " + job.scene->path +
-            " went unstable by step " + std::to_string(st.stage.counters.step) + " (" +
-            stage_name(st.stage.stage) + " stage): " + std::to_string(o.nonfinite) +
-            " particle(s) with NaN or infinite values, " + std::to_string(o.escaped) +
-            " outside the funnel wall, fastest " + std::to_string(o.max_speed) +
-            " m/s against the limit " + std::to_string(m_params.speed_limit) +
-            " m/s; reduce time_step (see hopper info)");
+        if (o.nonfinite != 0 || o.escaped != 0 || o.max_speed > m_params.speed_limit)
+            throw UnstableRun(
+                where + " (" + stage_name(st.stage.stage) + " stage): " + std::to_string(o.nonfinite) +
+                " particle(s) with NaN or infinite values, " + std::to_string(o.escaped) +
+                " outside the funnel wall, fastest " + std::to_string(o.max_speed) +
+                " m/s against the limit " + std::to_string(m_params.speed_limit) +
+                " m/s; reduce time_step (see hopper info)");
+        const std::string grew = energy.look(st.stage, o.kinetic_energy, o.potential_energy, o.active);
+        if (!grew.empty())
+            throw UnstableRun(where + " (settle stage): " + grew + "; reduce time_step (see hopper info)");
     }
 
     const SceneDesc& m_base;

@@ -192,17 +192,15 @@ settle:
     StepCounters c = run.stage().counters;
     const int64_t chunk = 100, chunks = static_cast<int64_t>(std::ceil(0.01 / scene.time_step / chunk));
     Vec3 total{};
-    double weight = 0;
+    SimState st;
     for (int64_t k = 0; k < chunks; ++k) {
         backend.advance(chunk, c);
-        SimState st;
         backend.store(st);
-        weight = 0;
-        for (std::size_t i = 0; i < st.particles.size(); ++i) {
+        for (std::size_t i = 0; i < st.particles.size(); ++i)
             total = total + st.particles.force[i] * (1.0 / double(chunks));
-            weight += st.particles.mass[i] * scene.gravity;
-        }
     }
+    double weight = 0;  // nothing enters or leaves the closed funnel
+    for (std::size_t i = 0; i < st.particles.size(); ++i) weight += st.particles.mass[i] * scene.gravity;
     return {norm(total) / weight, 1e6 * wall / (double(r.steps) * scene.count), r.steps};
 }
 

@@ -1,11 +1,11 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <csignal>
-#include <optional>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -109,7 +109,6 @@ int study_command(const StudyOptions& o) {
     // belongs to rank (its index in that order) mod ranks, whatever is done already, so a
     // resumed rank gets back the replicas it had in flight.
     std::map<std::string, std::vector<ReplicaJob>> groups;  // by replica pool
-    std::map<std::string, int64_t> group_size;              // the rank's replicas, done or not
     std::vector<std::string> group_order;
     std::map<const SceneDesc*, int> config_of;
     int64_t index = 0;
@@ -117,10 +116,9 @@ int study_command(const StudyOptions& o) {
         for (const StudyConfiguration& c : st.configurations) {
             config_of[&c.scene] = c.index;
             if (index++ % comm.size() != comm.rank()) continue;
-            const std::string key = pool_key(c.scene);
-            if (!group_size.count(key)) group_order.push_back(key);
-            ++group_size[key];
             if (file.done(c.index, r)) continue;
+            const std::string key = pool_key(c.scene);
+            if (!groups.count(key)) group_order.push_back(key);
             groups[key].push_back({&c.scene, static_cast<uint32_t>(r), c.index});
         }
     }
@@ -153,7 +151,6 @@ int study_command(const StudyOptions& o) {
     bool suspended = false;
     for (const std::string& key : group_order) {
         const std::vector<ReplicaJob>& jobs = groups[key];
-        if (jobs.empty()) continue;
         const PoolImage* resume = saved && key == saved_key ? &*saved : nullptr;
         const int64_t wanted = o.pool_size > 0 ? o.pool_size : 1024;
         const int slots = kind == BackendKind::Cpu ? 1
@@ -193,9 +190,9 @@ int study_command(const StudyOptions& o) {
     }
     if (!suspended) return kExitOk;
     if (writer)
-        fmt::print("study suspended: {} of {} replicas done, in {}; the replicas in flight are saved "
-               "in {}; run the same command to continue\n",
-               file.rows().size(), total, out, inflight);
+        fmt::print("study suspended: {} of {} replicas done, in {}; the replicas in flight are "
+                   "saved in {}; run the same command to continue\n",
+                   file.rows().size(), total, out, inflight);
     return kExitSuspended;
 }
 

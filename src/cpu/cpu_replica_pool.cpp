@@ -1,6 +1,5 @@
 #include <chrono>
 
-#include "core/error.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 
@@ -24,17 +23,8 @@ public:
              const Suspension* suspension) override {
         // a suspended replica goes first, from its snapshot
         const PoolImage* image = suspension ? suspension->resume : nullptr;
-        std::size_t resumed = jobs.size();
-        if (image && !image->replicas.empty()) {
-            const PoolImage::Slot& slot = image->slots.at(0);
-            for (std::size_t k = 0; k < jobs.size() && resumed == jobs.size(); ++k)
-                if (jobs[k].configuration == slot.configuration && jobs[k].replica == slot.replica)
-                    resumed = k;
-            if (resumed == jobs.size())
-                throw RunError("the suspended replica " + std::to_string(slot.replica) +
-                               " of configuration " + std::to_string(slot.configuration) +
-                               " is not among the replicas left to run");
-        }
+        const std::size_t resumed =
+            image && !image->replicas.empty() ? job_index(jobs, image->slots.at(0)) : jobs.size();
         std::vector<std::size_t> order;
         if (resumed < jobs.size()) order.push_back(resumed);
         for (std::size_t k = 0; k < jobs.size(); ++k)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
 #include "sim/pool_image.hpp"
@@ -19,6 +20,15 @@ struct ReplicaJob {
     uint32_t replica = 0;
     int configuration = 0;  ///< the job's configuration in a study (names it in a PoolImage)
 };
+
+/// The index in `jobs` of the job a saved slot of a PoolImage held; RunError when it is not
+/// among them (the image is of another run).
+inline std::size_t job_index(const std::vector<ReplicaJob>& jobs, const PoolImage::Slot& slot) {
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+        if (jobs[k].configuration == slot.configuration && jobs[k].replica == slot.replica) return k;
+    throw RunError("the saved replica " + std::to_string(slot.replica) + " of configuration " +
+                   std::to_string(slot.configuration) + " is not among the replicas left to run");
+}
 
 /// Runs many replicas, each through its own stage machine to its own end (design.md "Replica
 /// pool"). A replica's result depends only on its scene, seed and index, never on which slot

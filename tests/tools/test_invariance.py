@@ -10,8 +10,10 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import synthetic_results  # noqa: E402
 
 tool, work = sys.argv[1:3]
 os.makedirs(work, exist_ok=True)
@@ -26,16 +28,7 @@ for k, mean in enumerate([20.0, 20.0, 25.0]):
         rows.append((k, 1, 2000 + r, 10 ** 6, -1.0, 1, 3))
 
 path = os.path.join(work, "synthetic_invariance.h5")
-with h5py.File(path, "w") as f:
-    ctype = np.dtype([("index", "i4"), ("orifice_diameter", "f8"), ("cone_angle", "f8"),
-                      ("particles", "i8"), ("clog_window", "f8"), ("time_limit", "f8"), ("diameter", "f8")])
-    f["configurations"] = np.array(configs, dtype=ctype)
-    for c in configs:
-        f.create_group(f"scenes/{c[0]}").attrs["label"] = f"variant {c[0]}"
-    rtype = np.dtype([("configuration", "i4"), ("seed", "u8"), ("replica", "i8"),
-                      ("avalanche_size", "i8"), ("clog_time", "f8"), ("censored", "u1"),
-                      ("end_reason", "i4")])
-    f["results"] = np.array(rows, dtype=rtype)
+synthetic_results.write(path, configs, rows, lambda c: f"variant {c[0]}")
 
 table = os.path.join(work, "invariance.csv")
 out = subprocess.run([tool, path, "--csv", table], check=True, capture_output=True, text=True).stdout

@@ -13,8 +13,10 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import synthetic_results  # noqa: E402
 
 report, work = sys.argv[1:3]
 os.makedirs(work, exist_ok=True)
@@ -47,17 +49,7 @@ for th in thetas:
     add_config(3.0, float(th), 40000, rng.geometric(1 / 21, size=clog) - 1, n_censored=total - clog)
 
 path = os.path.join(work, "synthetic.h5")
-with h5py.File(path, "w") as f:
-    f.attrs["study_text"] = "synthetic"
-    ctype = np.dtype([("index", "i4"), ("orifice_diameter", "f8"), ("cone_angle", "f8"),
-                      ("particles", "i8"), ("clog_window", "f8"), ("time_limit", "f8"), ("diameter", "f8")])
-    f["configurations"] = np.array(configs, dtype=ctype)
-    for c in configs:
-        f.create_group(f"scenes/{c[0]}").attrs["label"] = f"D = {c[1] / d:g} d, theta = {c[2]:g}"
-    rtype = np.dtype([("configuration", "i4"), ("seed", "u8"), ("replica", "i8"),
-                      ("avalanche_size", "i8"), ("clog_time", "f8"), ("censored", "u1"),
-                      ("end_reason", "i4")])
-    f["results"] = np.array(rows, dtype=rtype)
+synthetic_results.write(path, configs, rows, lambda c: f"D = {c[1] / d:g} d, theta = {c[2]:g}")
 
 out = os.path.join(work, "figures")
 subprocess.run([report, path, "--out", out, "--bootstrap", "200"], check=True)
