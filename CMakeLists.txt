@@ -92,6 +92,7 @@ add_library(hopper_core STATIC
   src/model/features.cpp
   src/model/sim_params.cpp
   src/model/timestep_analysis.cpp
+  src/model/precision_check.cpp
   src/state/particle_store.cpp
   src/cpu/contact_rows_builder.cpp
   src/cpu/cpu_backend.cpp
@@ -136,7 +137,8 @@ target_link_libraries(hopper_core PUBLIC OpenMP::OpenMP_CXX yaml-cpp fmt::fmt CL
                                          ${HDF5_C_LIBRARIES})
 if(HOPPER_WITH_CUDA)
   # The CUDA backend: its own object library, linked into hopper_core.
-  add_library(hopper_cuda OBJECT cuda/device_engine.cu cuda/cuda_backend.cu
+  add_library(hopper_cuda OBJECT cuda/device_engine_double.cu cuda/device_engine_mixed.cu
+                                 cuda/device_engine_float.cu cuda/cuda_backend.cu
                                  cuda/cuda_replica_pool.cu cuda/decomposed_cuda_backend.cu)
   target_include_directories(hopper_cuda PRIVATE src ${PROJECT_SOURCE_DIR})
   target_compile_definitions(hopper_cuda PRIVATE HOPPER_WITH_CUDA)

@@ -17,7 +17,7 @@
 
 namespace hopper::cuda {
 
-struct DeviceView;  ///< the kernels' plain-pointer view of an engine (device_engine.cu)
+struct DeviceView;  ///< the kernels' plain-pointer view of an engine (device_engine_impl.cuh)
 
 /// Particles of R replica slots on one GPU, advanced together with the shared physics headers
 /// (design.md "Replica pool"). Slot s holds the particles of one replica at indices

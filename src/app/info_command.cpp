@@ -4,6 +4,7 @@
 
 #include "app/commands.hpp"
 #include "model/features.hpp"
+#include "model/precision_check.hpp"
 #include "model/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
 #include "state/memory_estimate.hpp"
@@ -33,6 +34,7 @@ int info_command(const std::string& path) {
                    s.time_step_given, s.young_modulus_scale, std::pow(s.young_modulus_scale, -0.4),
                    s.time_step);
     fmt::print("{}", describe_timestep(s, analyse_timestep(s)));
+    fmt::print("{}", describe_precision(analyse_precision(s)));
     const MemoryEstimate m = estimate_memory(s, f);
     fmt::print("memory estimate (CPU backend)\n"
                "  particles   {:.2f} MiB ({} B each)\n"

@@ -11,6 +11,7 @@
 #include "io/checkpoint.hpp"
 #include "io/results_file.hpp"
 #include "io/snapshot_writer.hpp"
+#include "model/precision_check.hpp"
 #include "model/timestep_analysis.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/decomposition.hpp"
@@ -178,6 +179,7 @@ int run_command(const RunOptions& o) {
                    "(t_c = {:.3e} s at {:.2f} m/s); results are coarse (see hopper info)\n",
                    scene.path, scene.time_step, ts.steps_per_collision,
                    std::min(ts.contact_time_pp, ts.contact_time_pw), ts.impact_speed);
+    fmt::print(stderr, "{}", precision_warning(scene));
     if (o.checkpoint_every % scene.check_every != 0)
         throw RunError(fmt::format("--checkpoint-every {} must be a multiple of the scene's "
                                    "output.check_every ({})",

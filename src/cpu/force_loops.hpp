@@ -49,10 +49,10 @@ FirstHalfStep kick_drift(const SimParams& prm, ParticleStore& p, const std::vect
     for (int64_t i = 0; i < n; ++i) {
         if (!p.active[i] || (owned && !owned[i])) continue;
         const Real inv_m = 1 / p.mass[i];
-        half_kick(p.velocity[i], p.force[i], inv_m, dt);
+        half_kick<typename FS::StateReal>(p.velocity[i], p.force[i], inv_m, dt);
         if constexpr (FS::kFriction)
-            half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
-        drift(p.position[i], p.velocity[i], dt);
+            half_kick<typename FS::StateReal>(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
+        drift<typename FS::StateReal>(p.position[i], p.velocity[i], dt);
         const Real z = p.position[i].z;
         if (!p.exited[i] && z < prm.exit_z) {
             p.exited[i] = 1;
@@ -74,9 +74,9 @@ void second_kick(const SimParams& prm, ParticleStore& p, const uint8_t* owned = 
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < n; ++i) {
         if (!p.active[i] || (owned && !owned[i])) continue;
-        half_kick(p.velocity[i], p.force[i], 1 / p.mass[i], prm.dt);
+        half_kick<typename FS::StateReal>(p.velocity[i], p.force[i], 1 / p.mass[i], prm.dt);
         if constexpr (FS::kFriction)
-            half_kick(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), prm.dt);
+            half_kick<typename FS::StateReal>(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), prm.dt);
     }
 }
 

@@ -69,32 +69,36 @@ struct SingleLane {
     HOPPER_HD Contribution from(const Contribution& mine, int) const { return mine; }
 };
 
-template <bool kFriction>
+/// Adds a contribution to the sum in scalar S (the precision mode's state scalar; both are
+/// stored in double and hold S values).
+template <bool kFriction, class S = Real>
 HOPPER_HD inline void add(ForceTorque& out, const Contribution& c) {
     if (!c.touching) return;
-    out.force += c.force;
-    if constexpr (kFriction) out.torque += c.torque;
+    out.force = vec_cast<Real>(vec_cast<S>(out.force) + vec_cast<S>(c.force));
+    if constexpr (kFriction) out.torque = vec_cast<Real>(vec_cast<S>(out.torque) + vec_cast<S>(c.torque));
 }
 
 /// One particle-wall contact. Walls are spheres of infinite radius and mass (physics.md 5):
 /// R* = R, m* = m, the wall at rest; `history` is the particle's own slot for this wall and is
-/// zeroed when the contact is open.
-template <bool kFriction>
-HOPPER_HD inline Contribution wall_contribution(const PairMaterial& mat, const WallContact& c,
-                                                Real radius, Real mass, Vec3 velocity,
-                                                Vec3 omega, Vec3* history, Real dt) {
+/// zeroed when the contact is open. The geometry is in S, the contact force in F (the
+/// precision mode's state and force scalars).
+template <bool kFriction, class S = Real, class F = S>
+HOPPER_HD inline Contribution wall_contribution(const PairMaterial& mat, const WallContactT<S>& c,
+                                                Scalar<S> radius, Scalar<S> mass, Vec3T<S> velocity,
+                                                Vec3T<S> omega, Vec3* history, Real dt) {
     Contribution out;
     if (!c.touching) {
         if constexpr (kFriction) *history = Vec3{};
         return out;
     }
-    const Real dn = radius - c.distance;
-    const Real arm = radius - dn / 2;
-    const Vec3 arm_omega = kFriction ? arm * omega : Vec3{};
-    const ContactForce cf =
-        hertz_mindlin<kFriction>(mat, radius, mass, c.normal, dn, velocity, arm_omega, history, dt);
-    out.force = cf.normal * c.normal + cf.tangential;
-    if constexpr (kFriction) out.torque = contact_torque(arm, c.normal, cf.tangential);
+    const S dn = radius - c.distance;
+    const S arm = radius - dn / 2;
+    const Vec3T<S> arm_omega = kFriction ? arm * omega : Vec3T<S>{};
+    const Vec3T<F> n = vec_cast<F>(c.normal);
+    const ContactForce<F> cf = hertz_mindlin<kFriction, F>(
+        mat, F(radius), F(mass), n, F(dn), vec_cast<F>(velocity), vec_cast<F>(arm_omega), history, F(dt));
+    out.force = vec_cast<Real>(cf.normal * n + cf.tangential);
+    if constexpr (kFriction) out.torque = vec_cast<Real>(contact_torque<F>(F(arm), n, cf.tangential));
     out.touching = true;
     return out;
 }
@@ -102,14 +106,14 @@ HOPPER_HD inline Contribution wall_contribution(const PairMaterial& mat, const W
 /// Entry e of particle i's row: the pair in canonical orientation (lower id = body a), so the
 /// two rows that hold a pair compute bit-identical forces and histories (design.md
 /// "Deterministic"); the force and torque returned are those on i. The history of an open
-/// contact (partner gone or separated) is reset.
+/// contact (partner gone or separated) is reset. The overlap and the pair's geometry are in
+/// FS::StateReal, the contact force in FS::ForceReal (design.md "Precision modes").
 template <class FS>
 HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const ParticleView& p,
                                                int64_t i, const RowView& row, int32_t e) {
     constexpr bool kF = FS::kFriction;
-    const Vec3* x = p.x;
-    const Real* r = p.radius;
-    const Real* m = p.mass;
+    using S = typename FS::StateReal;
+    using F = typename FS::ForceReal;
     const int64_t k = row.begin + e * row.stride;
     const int64_t j = row.partner[k];
     Vec3* hist = kF ? &row.history[k] : nullptr;
@@ -120,25 +124,29 @@ HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const Par
     }
     const bool i_is_a = p.first_of_pair(i, j);
     const int64_t a = i_is_a ? i : j, b = i_is_a ? j : i;
-    const Vec3 d = x[a] - x[b];
-    const Real sum_r = r[a] + r[b];
-    const Real dist2 = norm2(d);
+    const S ra = S(p.radius[a]), rb = S(p.radius[b]), ma = S(p.mass[a]), mb = S(p.mass[b]);
+    const Vec3T<S> d = vec_cast<S>(p.x[a]) - vec_cast<S>(p.x[b]);
+    const S sum_r = ra + rb;
+    const S dist2 = norm2(d);
     if (dist2 >= sum_r * sum_r) {
         if constexpr (kF) *hist = Vec3{};  // separated: history resets
         return out;
     }
-    const Real dist = sqrt(dist2);
-    const Vec3 nrm = (1 / dist) * d;
-    const Real dn = sum_r - dist;
-    const Real ca = r[a] - dn / 2, cb = r[b] - dn / 2;
-    const Real r_star = r[a] * r[b] / sum_r;
-    const Real m_star = m[a] * m[b] / (m[a] + m[b]);
-    const Vec3 arm_omega = kF ? ca * p.omega[a] + cb * p.omega[b] : Vec3{};
-    const ContactForce cf = hertz_mindlin<kF>(prm.particle_particle, r_star, m_star, nrm, dn,
-                                              p.v[a] - p.v[b], arm_omega, hist, prm.dt);
-    const Vec3 f_on_a = cf.normal * nrm + cf.tangential;
-    out.force = i_is_a ? f_on_a : -f_on_a;  // x - y and x + (-y) round alike
-    if constexpr (kF) out.torque = contact_torque(i_is_a ? ca : cb, nrm, cf.tangential);
+    const S dist = hd::sqrt(dist2);
+    const Vec3T<S> nrm = (1 / dist) * d;
+    const S dn = sum_r - dist;
+    const S ca = ra - dn / 2, cb = rb - dn / 2;
+    const S r_star = ra * rb / sum_r;
+    const S m_star = ma * mb / (ma + mb);
+    const Vec3T<S> arm_omega =
+        kF ? ca * vec_cast<S>(p.omega[a]) + cb * vec_cast<S>(p.omega[b]) : Vec3T<S>{};
+    const Vec3T<F> n = vec_cast<F>(nrm);
+    const ContactForce<F> cf = hertz_mindlin<kF, F>(
+        prm.particle_particle, F(r_star), F(m_star), n, F(dn),
+        vec_cast<F>(vec_cast<S>(p.v[a]) - vec_cast<S>(p.v[b])), vec_cast<F>(arm_omega), hist, F(prm.dt));
+    const Vec3T<F> f_on_a = cf.normal * n + cf.tangential;
+    out.force = vec_cast<Real>(i_is_a ? f_on_a : -f_on_a);  // x - y and x + (-y) round alike
+    if constexpr (kF) out.torque = vec_cast<Real>(contact_torque<F>(F(i_is_a ? ca : cb), n, cf.tangential));
     out.touching = true;
     return out;
 }
@@ -153,21 +161,23 @@ HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeom
                                         bool baffle_closed, const ParticleView& p, int64_t i,
                                         const WallHistoryView& wall, int s) {
     constexpr bool kF = FS::kFriction;
-    const Vec3 xi = p.x[i], vi = p.v[i];
-    const Vec3 wi = kF ? p.omega[i] : Vec3{};
-    const Real ri = p.radius[i], mi = p.mass[i];
+    using S = typename FS::StateReal;
+    using F = typename FS::ForceReal;
+    const Vec3T<S> xi = vec_cast<S>(p.x[i]), vi = vec_cast<S>(p.v[i]);
+    const Vec3T<S> wi = kF ? vec_cast<S>(p.omega[i]) : Vec3T<S>{};
+    const S ri = S(p.radius[i]), mi = S(p.mass[i]);
     const PairMaterial& pw = prm.particle_wall;
     if (s == kTermCylinder)
-        return wall_contribution<kF>(pw, cylinder_contact(g, xi, ri), ri, mi, vi, wi,
-                                     wall.slot(kWallCylinder), prm.dt);
+        return wall_contribution<kF, S, F>(pw, cylinder_contact(g, xi, ri), ri, mi, vi, wi,
+                                           wall.slot(kWallCylinder), prm.dt);
     if (s == kTermBottom) {
-        WallContact bottom = FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri);
+        WallContactT<S> bottom = FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri);
         if (!bottom.touching) bottom = rim_contact(g, xi, ri);
-        return wall_contribution<kF>(pw, bottom, ri, mi, vi, wi, wall.slot(kWallBottom), prm.dt);
+        return wall_contribution<kF, S, F>(pw, bottom, ri, mi, vi, wi, wall.slot(kWallBottom), prm.dt);
     }
     if (!baffle_closed) return Contribution{};
-    return wall_contribution<kF>(pw, baffle_contact(g, xi, ri), ri, mi, vi, wi,
-                                 wall.slot(kWallBaffle), prm.dt);
+    return wall_contribution<kF, S, F>(pw, baffle_contact(g, xi, ri), ri, mi, vi, wi,
+                                       wall.slot(kWallBaffle), prm.dt);
 }
 
 /// The largest overlap of active particle i with a listed partner or a wall, over its radius
@@ -175,22 +185,24 @@ HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeom
 template <class FS>
 HOPPER_HD inline Real max_overlap_ratio(const FunnelGeometry& g, bool baffle_closed,
                                         const ParticleView& p, int64_t i, const RowView& row) {
-    const Vec3 xi = p.x[i];
-    const Real ri = p.radius[i];
-    Real worst = 0;
+    using S = typename FS::StateReal;
+    const Vec3T<S> xi = vec_cast<S>(p.x[i]);
+    const S ri = S(p.radius[i]);
+    S worst = 0;
     for (int32_t e = 0; e < row.count; ++e) {
         const int64_t j = row.partner[row.begin + e * row.stride];
         if (!p.active[j]) continue;
-        const Real dn = ri + p.radius[j] - sqrt(norm2(p.x[j] - xi));
-        if (dn > 0) worst = fmax(worst, dn / fmin(ri, p.radius[j]));
+        const S rj = S(p.radius[j]);
+        const S dn = ri + rj - hd::sqrt(norm2(vec_cast<S>(p.x[j]) - xi));
+        if (dn > 0) worst = hd::fmax(worst, dn / hd::fmin(ri, rj));
     }
-    WallContact walls[kWallTerms] = {cylinder_contact(g, xi, ri),
-                                     FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri),
-                                     baffle_closed ? baffle_contact(g, xi, ri) : WallContact{}};
+    WallContactT<S> walls[kWallTerms] = {
+        cylinder_contact(g, xi, ri), FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri),
+        baffle_closed ? baffle_contact(g, xi, ri) : WallContactT<S>{}};
     if (!walls[kTermBottom].touching) walls[kTermBottom] = rim_contact(g, xi, ri);
-    for (const WallContact& c : walls)
-        if (c.touching) worst = fmax(worst, (ri - c.distance) / ri);
-    return worst;
+    for (const WallContactT<S>& c : walls)
+        if (c.touching) worst = hd::fmax(worst, (ri - c.distance) / ri);
+    return Real(worst);
 }
 
 /// Total force and torque on active particle i: gravity, then its contacts in partner-id
@@ -205,17 +217,18 @@ HOPPER_HD inline ForceTorque particle_forces(const ForceParams& prm, const Funne
                                              const WallHistoryView& wall,
                                              const Lanes& lanes = Lanes{}) {
     constexpr bool kF = FS::kFriction;
+    using S = typename FS::StateReal;
     const int G = lanes.size(), lane = lanes.rank();
-    ForceTorque out{p.mass[i] * prm.gravity, Vec3{}};
+    ForceTorque out{vec_cast<Real>(S(p.mass[i]) * vec_cast<S>(prm.gravity)), Vec3{}};
     for (int32_t e0 = 0; e0 < row.count; e0 += G) {
         const int32_t e = e0 + lane;
         const Contribution mine = e < row.count ? row_contribution<FS>(prm, p, i, row, e) : Contribution{};
-        for (int k = 0; k < G && e0 + k < row.count; ++k) add<kF>(out, lanes.from(mine, k));
+        for (int k = 0; k < G && e0 + k < row.count; ++k) add<kF, S>(out, lanes.from(mine, k));
     }
     for (int s0 = 0; s0 < kWallTerms; s0 += G) {
         const int s = s0 + lane;
         const Contribution mine = s < kWallTerms ? wall_term<FS>(prm, g, baffle_closed, p, i, wall, s) : Contribution{};
-        for (int k = 0; k < G && s0 + k < kWallTerms; ++k) add<kF>(out, lanes.from(mine, k));
+        for (int k = 0; k < G && s0 + k < kWallTerms; ++k) add<kF, S>(out, lanes.from(mine, k));
     }
     return out;
 }

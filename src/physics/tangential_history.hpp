@@ -8,28 +8,31 @@ namespace hopper {
 /// and restores its length (project and rescale; LAMMPS gk_rotate_rescale_vec, Luding 2008
 /// eq. 17; physics.md 4.1 step 1). Keeps |xi| exact under rigid rotation of the pair
 /// (validation.md V-11), unlike projection alone, which shrinks it by cos(angle) each step.
-HOPPER_HD inline Vec3 rotate_history_into_plane(Vec3 xi, Vec3 n) {
-    const Real len2 = norm2(xi);
+template <class T = Real>
+HOPPER_HD inline Vec3T<T> rotate_history_into_plane(Vec3T<T> xi, Vec3T<T> n) {
+    const T len2 = norm2(xi);
     if (len2 == 0) return xi;
-    const Vec3 projected = xi - dot(xi, n) * n;
-    const Real plen2 = norm2(projected);
-    if (plen2 == 0) return Vec3{};  // xi was parallel to n: no tangential direction survives
-    return sqrt(len2 / plen2) * projected;
+    const Vec3T<T> projected = xi - dot(xi, n) * n;
+    const T plen2 = norm2(projected);
+    if (plen2 == 0) return Vec3T<T>{};  // xi was parallel to n: no tangential direction survives
+    return hd::sqrt(len2 / plen2) * projected;
 }
 
 /// Coulomb cap of the total tangential force (physics.md 4.1 step 3, convention 4.2(b)):
 /// if |F_t| > cap, scale F_t onto the cone and store in xi only the elastic part,
 /// xi = -(F_t + gamma_t v_t) / k_t, so |F_t| <= mu max(F_n, 0) holds exactly.
-HOPPER_HD inline void coulomb_cap(Vec3& ft, Vec3& xi, Real cap, Real kt, Real gamma_t, Vec3 vt) {
-    const Real ft2 = norm2(ft);
+template <class T>
+HOPPER_HD inline void coulomb_cap(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt,
+                                  Scalar<T> gamma_t, Vec3T<T> vt) {
+    const T ft2 = norm2(ft);
     if (ft2 <= cap * cap) return;
     if (cap <= 0) {
-        ft = Vec3{};
+        ft = Vec3T<T>{};
         xi = (-gamma_t / kt) * vt;
         return;
     }
-    ft = (cap / sqrt(ft2)) * ft;
-    xi = (Real(-1) / kt) * (ft + gamma_t * vt);
+    ft = (cap / hd::sqrt(ft2)) * ft;
+    xi = (T(-1) / kt) * (ft + gamma_t * vt);
 }
 
 }  // namespace hopper

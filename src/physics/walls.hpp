@@ -29,32 +29,38 @@ constexpr int kWallSlots = 3;
 
 /// A particle-wall contact: distance from the closest wall point to the centre and the unit
 /// normal pointing from that wall point to the centre. Walls are spheres of infinite radius
-/// and mass (physics.md 5), so the overlap is R - distance.
-struct WallContact {
+/// and mass (physics.md 5), so the overlap is R - distance. The wall functions compute in the
+/// scalar of the position they get (the geometry is kept in double and rounded to it).
+template <class T = Real>
+struct WallContactT {
     bool touching = false;
-    Real distance = 0;
-    Vec3 normal{};
+    T distance = 0;
+    Vec3T<T> normal{};
 };
+using WallContact = WallContactT<Real>;
 
 /// Is the centre farther from the axis than the cylinder wall plus a radius (the particle has
 /// left the funnel through its wall)?
-HOPPER_HD inline bool outside_cylinder(const FunnelGeometry& g, Vec3 p, Real radius) {
-    const Real wall = g.cylinder_radius + radius;
+template <class T = Real>
+HOPPER_HD inline bool outside_cylinder(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+    const T wall = static_cast<T>(g.cylinder_radius) + radius;
     return p.x * p.x + p.y * p.y > wall * wall;
 }
 
 /// Unit radial vector of (x, y); the x axis on the funnel axis itself.
-HOPPER_HD inline Vec3 radial_unit(Vec3 p, Real rho) {
-    return rho > 0 ? Vec3{p.x / rho, p.y / rho, 0} : Vec3{1, 0, 0};
+template <class T = Real>
+HOPPER_HD inline Vec3T<T> radial_unit(Vec3T<T> p, Scalar<T> rho) {
+    return rho > 0 ? Vec3T<T>{p.x / rho, p.y / rho, 0} : Vec3T<T>{1, 0, 0};
 }
 
 /// Inner side of the cylinder wall, for centres at or above the cone junction (below it the
 /// cone face covers the concave corner).
-HOPPER_HD inline WallContact cylinder_contact(const FunnelGeometry& g, Vec3 p, Real radius) {
-    WallContact c;
-    if (p.z < g.cone_top_z) return c;
-    const Real rho = sqrt(p.x * p.x + p.y * p.y);
-    c.distance = g.cylinder_radius - rho;
+template <class T = Real>
+HOPPER_HD inline WallContactT<T> cylinder_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+    WallContactT<T> c;
+    if (p.z < static_cast<T>(g.cone_top_z)) return c;
+    const T rho = hd::sqrt(p.x * p.x + p.y * p.y);
+    c.distance = static_cast<T>(g.cylinder_radius) - rho;
     if (c.distance >= radius || rho == 0) return c;
     c.touching = c.distance > 0;
     c.normal = -radial_unit(p, rho);
@@ -62,10 +68,12 @@ HOPPER_HD inline WallContact cylinder_contact(const FunnelGeometry& g, Vec3 p, R
 }
 
 /// Flat bottom (theta = 0): the plane z = 0 outside the orifice, r >= r_o.
-HOPPER_HD inline WallContact flat_bottom_contact(const FunnelGeometry& g, Vec3 p, Real radius) {
-    WallContact c;
+template <class T = Real>
+HOPPER_HD inline WallContactT<T> flat_bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+    WallContactT<T> c;
     if (p.z <= 0 || p.z >= radius) return c;
-    if (p.x * p.x + p.y * p.y < g.orifice_radius * g.orifice_radius) return c;
+    const T r_o = static_cast<T>(g.orifice_radius);
+    if (p.x * p.x + p.y * p.y < r_o * r_o) return c;
     c.touching = true;
     c.distance = p.z;
     c.normal = {0, 0, 1};
@@ -76,34 +84,37 @@ HOPPER_HD inline WallContact flat_bottom_contact(const FunnelGeometry& g, Vec3 p
 /// along t = (cos, sin); s = position of the centre's foot along it, distance along the inward
 /// normal (-sin, cos). Only centres whose foot lies on the face (0 <= s <= length) touch it;
 /// others touch the rim edge (s < 0) or the cylinder (s > length).
-HOPPER_HD inline WallContact cone_contact(const FunnelGeometry& g, Vec3 p, Real radius) {
-    WallContact c;
-    const Real rho = sqrt(p.x * p.x + p.y * p.y);
-    const Real dr = rho - g.orifice_radius;
-    const Real dist = p.z * g.cone_cos - dr * g.cone_sin;
+template <class T = Real>
+HOPPER_HD inline WallContactT<T> cone_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+    WallContactT<T> c;
+    const T sin_t = static_cast<T>(g.cone_sin), cos_t = static_cast<T>(g.cone_cos);
+    const T rho = hd::sqrt(p.x * p.x + p.y * p.y);
+    const T dr = rho - static_cast<T>(g.orifice_radius);
+    const T dist = p.z * cos_t - dr * sin_t;
     if (dist <= 0 || dist >= radius) return c;
-    const Real s = dr * g.cone_cos + p.z * g.cone_sin;
-    if (s < 0 || s > g.cone_length) return c;
-    const Vec3 er = radial_unit(p, rho);
+    const T s = dr * cos_t + p.z * sin_t;
+    if (s < 0 || s > static_cast<T>(g.cone_length)) return c;
+    const Vec3T<T> er = radial_unit(p, rho);
     c.touching = true;
     c.distance = dist;
-    c.normal = {-g.cone_sin * er.x, -g.cone_sin * er.y, g.cone_cos};
+    c.normal = {-sin_t * er.x, -sin_t * er.y, cos_t};
     return c;
 }
 
 /// The orifice rim: the circle of radius r_o in the plane z = 0. It acts on centres whose foot
 /// is off the bottom face on the orifice side (s < 0), so face and edge distances join
 /// continuously at s = 0 (physics.md 5, "orifice rim").
-HOPPER_HD inline WallContact rim_contact(const FunnelGeometry& g, Vec3 p, Real radius) {
-    WallContact c;
-    const Real rho = sqrt(p.x * p.x + p.y * p.y);
-    const Real dr = rho - g.orifice_radius;
-    const Real s = dr * g.cone_cos + p.z * g.cone_sin;
+template <class T = Real>
+HOPPER_HD inline WallContactT<T> rim_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+    WallContactT<T> c;
+    const T rho = hd::sqrt(p.x * p.x + p.y * p.y);
+    const T dr = rho - static_cast<T>(g.orifice_radius);
+    const T s = dr * static_cast<T>(g.cone_cos) + p.z * static_cast<T>(g.cone_sin);
     if (s >= 0) return c;
-    const Real dist2 = dr * dr + p.z * p.z;
+    const T dist2 = dr * dr + p.z * p.z;
     if (dist2 >= radius * radius || dist2 == 0) return c;
-    const Real dist = sqrt(dist2);
-    const Vec3 er = radial_unit(p, rho);
+    const T dist = hd::sqrt(dist2);
+    const Vec3T<T> er = radial_unit(p, rho);
     c.touching = true;
     c.distance = dist;
     c.normal = {dr / dist * er.x, dr / dist * er.y, p.z / dist};
@@ -111,9 +122,10 @@ HOPPER_HD inline WallContact rim_contact(const FunnelGeometry& g, Vec3 p, Real r
 }
 
 /// The baffle: the plane z = baffle_z, normal +z, acting on centres above it.
-HOPPER_HD inline WallContact baffle_contact(const FunnelGeometry& g, Vec3 p, Real radius) {
-    WallContact c;
-    const Real dist = p.z - g.baffle_z;
+template <class T = Real>
+HOPPER_HD inline WallContactT<T> baffle_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+    WallContactT<T> c;
+    const T dist = p.z - static_cast<T>(g.baffle_z);
     if (dist <= 0 || dist >= radius) return c;
     c.touching = true;
     c.distance = dist;

@@ -14,6 +14,14 @@ enum class PourMode {
     Given,    ///< an explicit list of particles (verification scenes)
 };
 
+/// The arithmetic of the contact forces and the integration (design.md "Precision modes").
+enum class Precision {
+    Double,  ///< double throughout: the reference
+    Mixed,   ///< positions, velocities, overlaps and the integration in double; contact forces in float
+    Float,   ///< float throughout
+};
+const char* precision_name(Precision p);
+
 /// One explicitly given particle (PourMode::Given).
 struct GivenParticle {
     Vec3 position, velocity, angular_velocity;
@@ -53,6 +61,7 @@ struct SceneDesc {
     Real time_step_rayleigh = 0;     ///< the fraction of t_R when given as "<x> t_R" (0: in s)
     Real young_modulus_scale = 1;    ///< stiffness softening applied to E (particles, walls)
     Real neighbor_skin = 1e-4;
+    Precision precision = Precision::Double;
 
     // stages: pour is always run; settle and discharge may be left out
     bool run_settle = true;

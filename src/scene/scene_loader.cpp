@@ -17,6 +17,14 @@ Real SceneDesc::particle_mass() const {
     return density * (4.0 / 3.0) * M_PI * radius() * radius() * radius();
 }
 
+const char* precision_name(Precision p) {
+    switch (p) {
+        case Precision::Mixed: return "mixed";
+        case Precision::Float: return "float";
+        default: return "double";
+    }
+}
+
 namespace {
 
 void require(bool ok, YamlSection& sec, const std::string& key, const std::string& message) {
@@ -170,6 +178,12 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.neighbor_skin = top.length("neighbor_skin", 0.1 * s.diameter);
     require(s.neighbor_skin > 0 && s.neighbor_skin <= s.diameter, top, "neighbor_skin",
             "must lie in (0, d]; 0.1 d is a good value");
+
+    const std::string precision = top.text("precision", "double");
+    if (precision == "double") s.precision = Precision::Double;
+    else if (precision == "mixed") s.precision = Precision::Mixed;
+    else if (precision == "float") s.precision = Precision::Float;
+    else top.fail("precision", "'" + precision + "' is not a precision mode: use double, mixed or float");
 
     const auto stages = top.text_list("stages", {"pour", "settle", "discharge"});
     s.run_settle = s.run_discharge = false;

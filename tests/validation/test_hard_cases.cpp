@@ -16,8 +16,8 @@ using namespace hopper;
 
 namespace {
 
-/// The wall force on one frictionless sphere at x (no partners, gravity off).
-template <bool kCone>
+/// The wall force on one frictionless sphere at x (no partners, gravity off), in precision P.
+template <bool kCone, Precision P>
 Vec3 wall_force(const SimParams& prm, Vec3 x) {
     const Vec3 v{};
     const Real r = prm.max_radius, m = 1.309e-6;
@@ -27,21 +27,21 @@ Vec3 wall_force(const SimParams& prm, Vec3 x) {
     const WallHistoryView wall{nullptr, 1};
     ForceParams fp = force_params(prm);
     fp.gravity = Vec3{};
-    return particle_forces<FeatureSet<false, kCone>>(fp, prm.funnel, false, p, 0, row, wall).force;
+    return particle_forces<FeatureSet<false, kCone, P>>(fp, prm.funnel, false, p, 0, row, wall).force;
 }
 
 /// Moves the sphere along a path in steps of 1/400 of the overlap `dip` it keeps with the
 /// walls: the force must stay finite and change by less than 2 % of its largest value per step
 /// (a Hertz force, F ~ delta^1.5, changes by 0.4 % per step at full overlap; a jump where one
 /// wall piece hands over to the next would show as a change of order F).
-template <bool kCone>
+template <bool kCone, Precision P>
 void expect_continuous(const SimParams& prm, Vec3 from, Vec3 to, const char* what, Real dip = 1e-6) {
     SCOPED_TRACE(what);
     const int n = static_cast<int>(std::ceil(norm(to - from) / (dip / 400)));
-    Vec3 last = wall_force<kCone>(prm, from);
+    Vec3 last = wall_force<kCone, P>(prm, from);
     Real largest = norm(last), biggest_jump = 0;
     for (int k = 1; k <= n; ++k) {
-        const Vec3 f = wall_force<kCone>(prm, from + (Real(k) / n) * (to - from));
+        const Vec3 f = wall_force<kCone, P>(prm, from + (Real(k) / n) * (to - from));
         ASSERT_TRUE(std::isfinite(norm(f))) << "step " << k;
         biggest_jump = std::max(biggest_jump, norm(f - last));
         largest = std::max(largest, norm(f));
@@ -51,20 +51,21 @@ void expect_continuous(const SimParams& prm, Vec3 from, Vec3 to, const char* wha
     EXPECT_LT(biggest_jump, 0.02 * largest) << "largest step change " << biggest_jump << " N of " << largest << " N";
 }
 
-}  // namespace
-
-TEST(HardCases, ForcesAreContinuousWhereWallPiecesMeet) {
+/// The junction paths of ForcesAreContinuousWhereWallPiecesMeet in precision P.
+template <Precision P>
+void expect_continuous_junctions() {
+    SCOPED_TRACE(precision_name(P));
     const SceneDesc flat = test::scene(test::study_particles_yaml(0.8) + "  count: 10\nfunnel:\n  diameter: 15 d\n  orifice_diameter: 3 d\n  cone_angle: 0\n");
     const SimParams pf = make_sim_params(flat);
     const Real R = 5e-4, dip = 1e-6;  // overlap of the moving sphere [m]
     const Real ro = pf.funnel.orifice_radius, rc = pf.funnel.cylinder_radius;
     // across the orifice rim: from the flat face over the edge into the opening
-    expect_continuous<false>(pf, {ro + 2 * R, 0, R - dip}, {ro - 0.5 * R, 0, R - dip}, "flat face onto the rim edge");
+    expect_continuous<false, P>(pf, {ro + 2 * R, 0, R - dip}, {ro - 0.5 * R, 0, R - dip}, "flat face onto the rim edge");
     // over the rim edge itself, sliding down around it
-    expect_continuous<false>(pf, {ro + R, 0, R - dip}, {ro - R + dip, 0, -0.2 * R}, "around the rim edge");
+    expect_continuous<false, P>(pf, {ro + R, 0, R - dip}, {ro - R + dip, 0, -0.2 * R}, "around the rim edge");
     // into the corner between the cylinder and the bottom
-    expect_continuous<false>(pf, {rc - 3 * R, 0, R - dip}, {rc - R + dip, 0, R - dip}, "along the floor into the corner");
-    expect_continuous<false>(pf, {rc - R + dip, 0, 3 * R}, {rc - R + dip, 0, R - dip}, "down the wall into the corner");
+    expect_continuous<false, P>(pf, {rc - 3 * R, 0, R - dip}, {rc - R + dip, 0, R - dip}, "along the floor into the corner");
+    expect_continuous<false, P>(pf, {rc - R + dip, 0, 3 * R}, {rc - R + dip, 0, R - dip}, "down the wall into the corner");
 
     const SceneDesc cone = test::scene(test::study_particles_yaml(0.8) + "  count: 10\nfunnel:\n  diameter: 15 d\n  orifice_diameter: 3 d\n  cone_angle: 45\n");
     const SimParams pc = make_sim_params(cone);
@@ -72,12 +73,21 @@ TEST(HardCases, ForcesAreContinuousWhereWallPiecesMeet) {
     const Real roc = pc.funnel.orifice_radius;
     // along the cone face (inward normal (-s, c)) down onto the orifice edge and past it
     const Real off = R - dip;
-    expect_continuous<true>(pc, {roc + 3 * R * c - off * s, 0, 3 * R * s + off * c},
+    expect_continuous<true, P>(pc, {roc + 3 * R * c - off * s, 0, 3 * R * s + off * c},
                             {roc - 0.5 * R, 0, off * c}, "cone face onto the orifice edge");
     // the cone's top meets the cylinder
     const Real top = pc.funnel.cone_top_z, rcc = pc.funnel.cylinder_radius;
-    expect_continuous<true>(pc, {rcc - R + dip, 0, top + 3 * R}, {rcc - 3 * R * c - off * s, 0, top - 3 * R * s + off * c},
+    expect_continuous<true, P>(pc, {rcc - R + dip, 0, top + 3 * R}, {rcc - 3 * R * c - off * s, 0, top - 3 * R * s + off * c},
                             "cylinder wall onto the cone top");
+}
+
+}  // namespace
+
+// every precision mode: float rounds the positions to 5e-10 m here, 1/2000 of the overlap
+TEST(HardCases, ForcesAreContinuousWhereWallPiecesMeet) {
+    expect_continuous_junctions<Precision::Double>();
+    expect_continuous_junctions<Precision::Mixed>();
+    expect_continuous_junctions<Precision::Float>();
 }
 
 TEST(HardCases, OverlapRatioSeesPairsAndWalls) {

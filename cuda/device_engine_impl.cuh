@@ -1,3 +1,6 @@
+#pragma once
+// The DeviceEngine and its kernels, included by one device_engine_<precision>.cu per precision
+// mode, which instantiates that mode's feature sets (HOPPER_INSTANTIATE_ENGINES).
 #include "cuda/device_engine.hpp"
 
 #include <cub/device/device_radix_sort.cuh>
@@ -120,9 +123,9 @@ __global__ void kick_drift(V d, cudaGraphConditionalHandle handle, int use_handl
         if constexpr (kAfterStep) {
             if (st.running && s == kActive) {
                 const Real m = d.mass[i];
-                half_kick(d.v[i], d.f[i], 1 / m, d.fp.dt);
+                half_kick<typename FS::StateReal>(d.v[i], d.f[i], 1 / m, d.fp.dt);
                 if constexpr (FS::kFriction)
-                    half_kick(d.w[i], d.t[i], 1 / sphere_inertia(m, d.radius[i]), d.fp.dt);
+                    half_kick<typename FS::StateReal>(d.w[i], d.t[i], 1 / sphere_inertia(m, d.radius[i]), d.fp.dt);
             }
         }
         if (st.running && s == kPending && d.id[i] < st.stage.inserted) {
@@ -133,14 +136,14 @@ __global__ void kick_drift(V d, cudaGraphConditionalHandle handle, int use_handl
             const Real dt = d.fp.dt;
             const Real m = d.mass[i];
             Vec3 v = d.v[i];
-            half_kick(v, d.f[i], 1 / m, dt);
+            half_kick<typename FS::StateReal>(v, d.f[i], 1 / m, dt);
             if constexpr (FS::kFriction) {
                 Vec3 w = d.w[i];
-                half_kick(w, d.t[i], 1 / sphere_inertia(m, d.radius[i]), dt);
+                half_kick<typename FS::StateReal>(w, d.t[i], 1 / sphere_inertia(m, d.radius[i]), dt);
                 d.w[i] = w;
             }
             Vec3 x = d.x[i];
-            drift(x, v, dt);
+            drift<typename FS::StateReal>(x, v, dt);
             d.x[i] = x;
             d.v[i] = v;
             const SlotConfig& c = d.config[slot];
@@ -343,8 +346,8 @@ __global__ void kick(V d) {
     const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     if (i >= d.total || d.state[i] != kActive || !d.status[i / d.n].running) return;
     const Real m = d.mass[i];
-    half_kick(d.v[i], d.f[i], 1 / m, d.fp.dt);
-    if constexpr (FS::kFriction) half_kick(d.w[i], d.t[i], 1 / sphere_inertia(m, d.radius[i]), d.fp.dt);
+    half_kick<typename FS::StateReal>(d.v[i], d.f[i], 1 / m, d.fp.dt);
+    if constexpr (FS::kFriction) half_kick<typename FS::StateReal>(d.w[i], d.t[i], 1 / sphere_inertia(m, d.radius[i]), d.fp.dt);
 }
 
 /// Each active particle's part of its slot's Observation (integer sums and maxima: the
@@ -1129,9 +1132,10 @@ void DeviceEngine<FS>::read_status(std::vector<SlotStatus>& out) {
     check_flags();
 }
 
-template class DeviceEngine<FeatureSet<true, true>>;
-template class DeviceEngine<FeatureSet<true, false>>;
-template class DeviceEngine<FeatureSet<false, true>>;
-template class DeviceEngine<FeatureSet<false, false>>;
+#define HOPPER_INSTANTIATE_ENGINES(P)                          \
+    template class DeviceEngine<FeatureSet<true, true, P>>;   \
+    template class DeviceEngine<FeatureSet<true, false, P>>;  \
+    template class DeviceEngine<FeatureSet<false, true, P>>;  \
+    template class DeviceEngine<FeatureSet<false, false, P>>;
 
 }  // namespace hopper::cuda

@@ -1,0 +1,6 @@
+// The engine's variants of precision mode 'mixed' (one file per mode, so they compile in parallel).
+#include "cuda/device_engine_impl.cuh"
+
+namespace hopper::cuda {
+HOPPER_INSTANTIATE_ENGINES(Precision::Mixed)
+}  // namespace hopper::cuda

@@ -1,0 +1,18 @@
+#pragma once
+#include <cmath>
+
+#include "core/host_device.hpp"
+
+/// The math functions the physics headers call, overloaded on float and double so that a
+/// float computation stays in float on the host as on the device (unqualified ::sqrt would
+/// promote a float to double on the host only).
+namespace hopper::hd {
+
+HOPPER_HD inline double sqrt(double x) { return ::sqrt(x); }
+HOPPER_HD inline float sqrt(float x) { return ::sqrtf(x); }
+HOPPER_HD inline double fmax(double a, double b) { return ::fmax(a, b); }
+HOPPER_HD inline float fmax(float a, float b) { return ::fmaxf(a, b); }
+HOPPER_HD inline double fmin(double a, double b) { return ::fmin(a, b); }
+HOPPER_HD inline float fmin(float a, float b) { return ::fminf(a, b); }
+
+}  // namespace hopper::hd
