@@ -11,7 +11,7 @@ set -uo pipefail
 OUT=${OUT:-device-out}
 LOG=$(mktemp -d)  # every log; packed into $OUT/logs.tar.gz at the end (few files come back)
 mkdir -p "$OUT"
-STEPS=${STEPS:-build tests mpi ensemble study bench sanitizer profile}
+STEPS=${STEPS:-build tests mpi ensemble study bench precision sanitizer profile}
 BASELINE=${BASELINE:-}
 LANES=${LANES:-}
 summary=()
@@ -64,6 +64,8 @@ step study 300 bash -c 'build-gpu/hopper study input/studies/smoke.yaml --quiet 
 bench_args="--backend cuda --scene input/flat_D3.yaml --pile /tmp/flat_D3.pile.h5 --warmup 1000 --steps 2000"
 export bench_args
 step bench 240 bash -c 'build-gpu/hopper bench $bench_args --replicas 1 8 64 256 1024'
+# both GPU tables in each precision mode, from the same pile
+step precision 300 bash -c 'build-gpu/hopper bench $bench_args --replicas 64 1024 --precisions double mixed float'
 for lanes in $LANES; do
     STEPS="$STEPS bench-lanes$lanes"
     step "bench-lanes$lanes" 240 bash -c "HOPPER_CUDA_LANES=$lanes build-gpu/hopper bench \$bench_args --replicas 1 8 64 1024"

@@ -1,5 +1,5 @@
-// hopper bench --accuracy: what each setting (time step as a fraction of the Rayleigh time x
-// stiffness softening) costs and what it changes, against the small-time-step reference with
+// hopper bench --accuracy: what each setting (precision mode x time step as a fraction of the
+// Rayleigh time x stiffness softening) costs and what it changes, against the small-time-step reference with
 // the study's material (study.md Table 1). Probes: head-on impacts of two spheres at 0.05-2 m/s
 // (restitution, contact time), an oblique impact on the wall (the tangential force history and
 // the rebound), and a settled pile in the closed funnel (wall forces against the weight), which
@@ -28,6 +28,7 @@ namespace {
 struct Setting {
     double dt_fraction = 0;  ///< of the Rayleigh time of the unsoftened material
     double stiffness = 1;    ///< young_modulus_scale
+    std::string precision = "double";
 };
 
 /// The study material with the setting's time step and softening; `count` spheres (0: given
@@ -47,9 +48,10 @@ walls:
   restitution: 0.8
 time_step: {} t_R
 young_modulus_scale: {}
+precision: {}
 {})",
                                    count > 0 ? fmt::format("count: {}\n  ", count) : "",
-                                   s.dt_fraction, s.stiffness, body),
+                                   s.dt_fraction, s.stiffness, s.precision, body),
                        "<accuracy benchmark>");
 }
 
@@ -228,8 +230,8 @@ double relative(double x, double ref) { return std::fabs(x - ref) / std::fabs(re
 
 int bench_accuracy(const BenchOptions& o) {
     const BackendKind kind = parse_backend(o.backend);
-    const Setting reference{o.reference_dt_fraction, 1};
-    fmt::print("# hopper accuracy benchmark, {} backend, double precision; reference: dt = {:g} "
+    const Setting reference{o.reference_dt_fraction, 1, "double"};
+    fmt::print("# hopper accuracy benchmark, {} backend; reference: double precision, dt = {:g} "
                "t_R, E = 70 GPa (study.md Table 1)\n",
                backend_name(kind), reference.dt_fraction);
     fmt::print("# errors are relative to the reference; restitution and contact time: the worst "
@@ -244,13 +246,16 @@ int bench_accuracy(const BenchOptions& o) {
         std::fprintf(csv, "backend,precision,dt_fraction,stiffness_scale,dt,restitution_error,"
                           "contact_time_error,impulse_ratio_error,spin_error,tangential_shape_error,"
                           "pile_balance,us_per_particle_step,cost_per_simulated_second\n");
-    fmt::print("| dt / t_R | E scale | dt [s] | restitution | contact time | J_t/J_n | rebound "
+    fmt::print("| precision | dt / t_R | E scale | dt [s] | restitution | contact time | J_t/J_n | rebound "
                "spin | F_t(t/t_c) | pile: walls vs weight | us per particle-step | CPU/GPU-s per "
-               "particle per simulated s |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+               "particle per simulated s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::vector<Setting> settings{reference};  // the reference's own row first (its noise)
-    for (const double stiffness : o.stiffness_scales)
-        for (const double fraction : o.dt_fractions)
-            if (fraction != reference.dt_fraction || stiffness != 1) settings.push_back({fraction, stiffness});
+    const std::vector<std::string> precisions = o.precisions.empty() ? std::vector<std::string>{"double"} : o.precisions;
+    for (const std::string& precision : precisions)
+        for (const double stiffness : o.stiffness_scales)
+            for (const double fraction : o.dt_fractions)
+                if (fraction != reference.dt_fraction || stiffness != 1 || precision != "double")
+                    settings.push_back({fraction, stiffness, precision});
     for (const Setting& s : settings) {
         const double fraction = s.dt_fraction, stiffness = s.stiffness;
         const Outcome m = &s == &settings.front() ? ref : measure(s, kind, o.accuracy_pile);
@@ -264,13 +269,13 @@ int bench_accuracy(const BenchOptions& o) {
         const double j_err = relative(m.oblique.impulse_ratio, ref.oblique.impulse_ratio);
         const double w_err = relative(m.oblique.spin, ref.oblique.spin);
         const double per_second = m.pile.us_per_particle_step * 1e-6 / m.dt;
-        fmt::print("| {:g} | {:g} | {:.3g} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} "
+        fmt::print("| {} | {:g} | {:g} | {:.3g} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} "
                    "| {:.3f} | {:.3g} |\n",
-                   fraction, stiffness, m.dt, e_err, tc_err, j_err, w_err, shape_err,
+                   s.precision, fraction, stiffness, m.dt, e_err, tc_err, j_err, w_err, shape_err,
                    m.pile.balance, m.pile.us_per_particle_step, per_second);
         if (csv)
-            std::fprintf(csv, "%s,double,%g,%g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
-                         backend_name(kind), fraction, stiffness, m.dt, e_err, tc_err, j_err,
+            std::fprintf(csv, "%s,%s,%g,%g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                         backend_name(kind), s.precision.c_str(), fraction, stiffness, m.dt, e_err, tc_err, j_err,
                          w_err, shape_err, m.pile.balance, m.pile.us_per_particle_step, per_second);
         std::fflush(stdout);
     }

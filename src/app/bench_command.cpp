@@ -124,7 +124,8 @@ double bytes_per_particle_step(double listed) { return 234 + 293 + 161 + 52 * li
 void bench_cuda(const BenchOptions& o, const SceneDesc& base, const SimState& pile) {
     fmt::print("# card: {}; device-to-device copy {:.0f} GB/s (read + write, 1 GiB)\n",
                cuda_device_name(), cuda_copy_bandwidth() / 1e9);
-    fmt::print("\n## one scene ({} particles), CUDA graphs, double\n\n", pile.particles.size());
+    fmt::print("\n## one scene ({} particles), CUDA graphs, precision {}\n\n", pile.particles.size(),
+               precision_name(base.precision));
     fmt::print("| variant | stage | particles | contacts/particle | rebuilds/1000 steps | us/step "
                "| particle-steps/s |\n|---|---|---|---|---|---|---|\n");
     for (const bool friction : {true, false}) {
@@ -142,9 +143,9 @@ void bench_cuda(const BenchOptions& o, const SceneDesc& base, const SimState& pi
     }
     const double listed = listed_per_particle(pile);
     const double bytes = bytes_per_particle_step(listed);
-    fmt::print("\n## replica pool, settled pile in every slot, friction, double\n\n"
+    fmt::print("\n## replica pool, settled pile in every slot, friction, precision {}\n\n"
                "# {:.1f} listed partners per particle: at least {:.0f} bytes per particle-step\n\n",
-               listed, bytes);
+               precision_name(base.precision), listed, bytes);
     fmt::print("| replicas | particles | us/step | particle-steps/s | GB/s at least |\n"
                "|---|---|---|---|---|\n");
     for (const int R : o.replicas) {
@@ -233,27 +234,12 @@ int bench_decomposition(const BenchOptions& o) {
     return 0;
 }
 
-}  // namespace
-
-int bench_command(const BenchOptions& o) {
-    if (o.decomposition) return bench_decomposition(o);
-    if (o.accuracy) return bench_accuracy(o);
-    const SceneDesc base = load_scene(o.scene);
-    const BackendKind kind = parse_backend(o.backend);
-    const std::string pile_path = o.pile.empty()
-        ? std::filesystem::path(o.scene).stem().string() + ".pile.h5" : o.pile;
-    fmt::print("# hopper {} benchmark: {} ({} particles, D = {:.2f} d, theta = {:g} deg, "
-               "dt = {:.1e} s, double)\n",
-               backend_name(kind), o.scene, base.count, base.orifice_diameter / base.diameter,
-               base.cone_angle_deg, base.time_step);
-    const SimState pile = settled_pile(base, pile_path, kind);
-    if (kind == BackendKind::Cuda) {
-        bench_cuda(o, base, pile);
-        return 0;
-    }
+/// CPU tables: settling and discharge, with and without friction, on each thread count.
+void bench_cpu(const BenchOptions& o, const SceneDesc& base, const SimState& pile) {
     fmt::print("# settling: {} untimed + {} timed steps on the settled pile; discharge: {} steps "
                "after opening, then {} timed\n",
                o.warmup_steps, o.steps, o.discharge_lead_steps, o.steps);
+    fmt::print("\n## precision {}\n\n", precision_name(base.precision));
     fmt::print("| variant | threads | stage | particles | contacts/particle | rebuilds/1000 steps "
                "| us/step | particle-steps/s |\n|---|---|---|---|---|---|---|---|\n");
     for (const bool friction : {true, false}) {
@@ -274,6 +260,32 @@ int bench_command(const BenchOptions& o) {
                            t.particle_steps_per_s);
             std::fflush(stdout);
         }
+    }
+}
+
+}  // namespace
+
+int bench_command(const BenchOptions& o) {
+    if (o.decomposition) return bench_decomposition(o);
+    if (o.accuracy) return bench_accuracy(o);
+    const SceneDesc scene_as_written = load_scene(o.scene);
+    const BackendKind kind = parse_backend(o.backend);
+    const std::string pile_path = o.pile.empty()
+        ? std::filesystem::path(o.scene).stem().string() + ".pile.h5" : o.pile;
+    fmt::print("# hopper {} benchmark: {} ({} particles, D = {:.2f} d, theta = {:g} deg, "
+               "dt = {:.1e} s)\n",
+               backend_name(kind), o.scene, scene_as_written.count,
+               scene_as_written.orifice_diameter / scene_as_written.diameter,
+               scene_as_written.cone_angle_deg, scene_as_written.time_step);
+    // one pile (poured in the scene's own precision) for every precision mode compared
+    const SimState pile = settled_pile(scene_as_written, pile_path, kind);
+    std::vector<std::string> modes = o.precisions;
+    if (modes.empty()) modes.push_back(precision_name(scene_as_written.precision));
+    for (const std::string& mode : modes) {
+        SceneDesc base = scene_as_written;
+        base.precision = *precision_from_name(mode);  // the option accepts only the three names
+        if (kind == BackendKind::Cuda) bench_cuda(o, base, pile);
+        else bench_cpu(o, base, pile);
     }
     return 0;
 }

@@ -34,6 +34,7 @@ struct BenchOptions {
     bool accuracy = false;       ///< the accuracy-versus-cost table (accuracy_bench.cpp)
     std::vector<double> dt_fractions = {0.1, 0.25, 0.5, 1.0};  ///< of the Rayleigh time
     std::vector<double> stiffness_scales = {1, 0.1, 0.01};     ///< young_modulus_scale
+    std::vector<std::string> precisions;  ///< precision modes to compare (none: accuracy double, speed the scene's)
     double reference_dt_fraction = 0.05;
     std::string csv;             ///< the accuracy table also as CSV
     bool accuracy_pile = true;   ///< the settled-pile probe (and with it the cost column)

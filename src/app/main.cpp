@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
                         "accuracy against cost: time step and stiffness settings against the "
                         "small-time-step reference (impacts, oblique impact, settled pile)");
     bench_cmd->add_option("--dt-fractions", bench.dt_fractions, "time steps to compare, in t_R");
+    bench_cmd->add_option("--precisions", bench.precisions, "precision modes to compare (double, mixed, float); default: the scene's (accuracy: double)")
+        ->check(CLI::IsMember({"double", "mixed", "float"}));
     bench_cmd->add_option("--stiffness-scales", bench.stiffness_scales,
                           "young_modulus_scale values to compare");
     bench_cmd->add_option("--reference-dt", bench.reference_dt_fraction,

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ enum class Precision {
     Float,   ///< float throughout
 };
 const char* precision_name(Precision p);
+/// The mode named "double", "mixed" or "float"; nothing for any other name.
+std::optional<Precision> precision_from_name(const std::string& name);
 
 /// One explicitly given particle (PourMode::Given).
 struct GivenParticle {

@@ -25,6 +25,12 @@ const char* precision_name(Precision p) {
     }
 }
 
+std::optional<Precision> precision_from_name(const std::string& name) {
+    for (const Precision p : {Precision::Double, Precision::Mixed, Precision::Float})
+        if (name == precision_name(p)) return p;
+    return std::nullopt;
+}
+
 namespace {
 
 void require(bool ok, YamlSection& sec, const std::string& key, const std::string& message) {
@@ -180,9 +186,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
             "must lie in (0, d]; 0.1 d is a good value");
 
     const std::string precision = top.text("precision", "double");
-    if (precision == "double") s.precision = Precision::Double;
-    else if (precision == "mixed") s.precision = Precision::Mixed;
-    else if (precision == "float") s.precision = Precision::Float;
+    if (const auto mode = precision_from_name(precision)) s.precision = *mode;
     else top.fail("precision", "'" + precision + "' is not a precision mode: use double, mixed or float");
 
     const auto stages = top.text_list("stages", {"pour", "settle", "discharge"});
