@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Cost against error of the accuracy benchmark (`hopper bench --accuracy --csv FILE`): one
 panel per error measure, the cost per particle and simulated second on the x axis, one marker
-per setting (colour: time step in Rayleigh times, shape: stiffness scale), the 1 % line drawn.
+per setting (colour: time step in Rayleigh times, shape: stiffness scale, filled: double, open:
+mixed, open with a cross: float), the 1 % line drawn.
 
     tools/accuracy_plot.py accuracy.csv --out accuracy.png [--title "NVIDIA H100 80GB HBM3"]
 """
@@ -45,7 +46,14 @@ def main():
                 continue
             c = cmap(fractions.index(float(r["dt_fraction"])) / max(1, len(fractions) - 1))
             m = MARKERS[scales.index(float(r["stiffness_scale"])) % len(MARKERS)]
-            ax.scatter(float(r["cost_per_simulated_second"]), err, color=c, marker=m)
+            x = float(r["cost_per_simulated_second"])
+            mode = r.get("precision", "double")
+            if mode == "double":
+                ax.scatter(x, err, color=c, marker=m)
+            else:
+                ax.scatter(x, err, facecolors="none", edgecolors=[c], marker=m)
+                if mode == "float":
+                    ax.scatter(x, err, color=c, marker="+")
         ax.axhline(0.01, color="grey", ls="--", lw=0.8)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -57,6 +65,11 @@ def main():
                           label=f"dt = {f:g} t_R") for i, f in enumerate(fractions)]
     handles += [plt.Line2D([], [], ls="", marker=MARKERS[i % len(MARKERS)], color="k",
                            label=f"E x {s:g}") for i, s in enumerate(scales)]
+    modes = sorted({r.get("precision", "double") for r in rows})
+    if modes != ["double"]:
+        handles += [plt.Line2D([], [], ls="", marker="o", color="k", label="double"),
+                    plt.Line2D([], [], ls="", marker="o", markerfacecolor="none", color="k", label="mixed"),
+                    plt.Line2D([], [], ls="", marker="P", markerfacecolor="none", color="k", label="float")]
     legend = grid.flat[len(MEASURES)]
     legend.axis("off")
     legend.legend(handles=handles, fontsize=9, loc="center",
