@@ -2,8 +2,9 @@
 // Rayleigh time x stiffness softening) costs and what it changes, against the small-time-step reference with
 // the study's material (study.md Table 1). Probes: head-on impacts of two spheres at 0.05-2 m/s
 // (restitution, contact time), an oblique impact on the wall (the tangential force history and
-// the rebound), and a settled pile in the closed funnel (wall forces against the weight), which
-// also gives the cost per particle-step.
+// the rebound), a settled pile in the closed funnel (wall forces against the weight), which
+// also gives the cost per particle-step, and (--discharge) the steady discharge rate of a
+// wide-orifice hopper, D = 6 d.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -206,20 +207,57 @@ settle:
     return {norm(total) / weight, 1e6 * wall / (double(r.steps) * scene.count), r.steps};
 }
 
+/// 2,000 spheres settled in a 20 d funnel, then the orifice of 6 d opened: the discharge rate
+/// [particles/s] while 10 % to 50 % of them leave (past the start-up, the fill still above the
+/// orifice's reach), counted from the exits below the orifice.
+double discharge_rate(const Setting& s, BackendKind kind) {
+    const SceneDesc scene = setting_scene(s, 2000, R"(funnel:
+  diameter: 20 d
+  orifice_diameter: 6 d
+stages: [pour, settle]
+pour:
+  mode: lattice
+  height: 16 d
+  seed: 4
+settle:
+  kinetic_energy: 6.5e-13
+  max_time: 0.5
+)");
+    ReplicaRun run(scene, make_backend(kind, derive_features(scene), make_sim_params(scene)));
+    run.run();
+    Backend& backend = run.backend();
+    StepCounters c = run.stage().counters;
+    backend.set_baffle(false);
+    const int64_t opened = c.step, start_exits = c.exits;
+    const int64_t chunk = std::max<int64_t>(1, static_cast<int64_t>(1e-4 / scene.time_step));
+    int64_t step_10 = -1;
+    for (int64_t k = 0; k < 100000; ++k) {
+        backend.advance(chunk, c);
+        const int64_t out = c.exits - start_exits;
+        if (step_10 < 0 && out >= scene.count / 10) step_10 = c.step;
+        if (out >= scene.count / 2)
+            return double(out - scene.count / 10) / (double(c.step - step_10) * scene.time_step);
+        if ((c.step - opened) * scene.time_step > 2.0) break;
+    }
+    throw RunError("accuracy benchmark: the D = 6 d hopper did not discharge half its particles in 2 s");
+}
+
 struct Outcome {
     std::vector<HeadOn> head_on;
     Oblique oblique;
     Pile pile;
+    double discharge_rate = 0;  ///< particles/s (0: not measured)
     double dt = 0;
 };
 
 const std::vector<double> kSpeeds = {0.05, 0.2, 0.5, 1.0, 2.0};
 
-Outcome measure(const Setting& s, BackendKind kind, bool with_pile) {
+Outcome measure(const Setting& s, BackendKind kind, bool with_pile, bool with_discharge) {
     Outcome o;
     for (const double v : kSpeeds) o.head_on.push_back(head_on(s, v, kind));
     o.oblique = oblique(s, kind);
     if (with_pile) o.pile = pile(s, kind);
+    if (with_discharge) o.discharge_rate = discharge_rate(s, kind);
     o.dt = impact_scene(s, "    - {position: [0, 0, 0.01]}\n").time_step;
     return o;
 }
@@ -239,16 +277,18 @@ int bench_accuracy(const BenchOptions& o) {
                "spheres settled in the closed funnel\n",
                fmt::join(kSpeeds, ", "));
     std::fflush(stdout);
-    const Outcome ref = measure(reference, kind, o.accuracy_pile);
+    const Outcome ref = measure(reference, kind, o.accuracy_pile, o.accuracy_discharge);
     std::FILE* csv = o.csv.empty() ? nullptr : std::fopen(o.csv.c_str(), "w");
     if (!o.csv.empty() && !csv) throw RunError("cannot write " + o.csv);
     if (csv)
         std::fprintf(csv, "backend,precision,dt_fraction,stiffness_scale,dt,restitution_error,"
                           "contact_time_error,impulse_ratio_error,spin_error,tangential_shape_error,"
-                          "pile_balance,us_per_particle_step,cost_per_simulated_second\n");
+                          "pile_balance,discharge_rate_error,us_per_particle_step,"
+                          "cost_per_simulated_second\n");
     fmt::print("| precision | dt / t_R | E scale | dt [s] | restitution | contact time | J_t/J_n | rebound "
-               "spin | F_t(t/t_c) | pile: walls vs weight | us per particle-step | CPU/GPU-s per "
-               "particle per simulated s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+               "spin | F_t(t/t_c) | pile: walls vs weight | discharge rate D = 6 d | us per particle-step "
+               "| CPU/GPU-s per particle per simulated s |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::vector<Setting> settings{reference};  // the reference's own row first (its noise)
     const std::vector<std::string> precisions = o.precisions.empty() ? std::vector<std::string>{"double"} : o.precisions;
     for (const std::string& precision : precisions)
@@ -258,7 +298,7 @@ int bench_accuracy(const BenchOptions& o) {
                     settings.push_back({fraction, stiffness, precision});
     for (const Setting& s : settings) {
         const double fraction = s.dt_fraction, stiffness = s.stiffness;
-        const Outcome m = &s == &settings.front() ? ref : measure(s, kind, o.accuracy_pile);
+        const Outcome m = &s == &settings.front() ? ref : measure(s, kind, o.accuracy_pile, o.accuracy_discharge);
         double e_err = 0, tc_err = 0, shape_err = 0;
         for (std::size_t k = 0; k < kSpeeds.size(); ++k) {
             e_err = std::max(e_err, relative(m.head_on[k].restitution, ref.head_on[k].restitution));
@@ -269,14 +309,17 @@ int bench_accuracy(const BenchOptions& o) {
         const double j_err = relative(m.oblique.impulse_ratio, ref.oblique.impulse_ratio);
         const double w_err = relative(m.oblique.spin, ref.oblique.spin);
         const double per_second = m.pile.us_per_particle_step * 1e-6 / m.dt;
+        const double rate_err = o.accuracy_discharge ? relative(m.discharge_rate, ref.discharge_rate) : 0;
         fmt::print("| {} | {:g} | {:g} | {:.3g} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} "
-                   "| {:.3f} | {:.3g} |\n",
+                   "| {} | {:.3f} | {:.3g} |\n",
                    s.precision, fraction, stiffness, m.dt, e_err, tc_err, j_err, w_err, shape_err,
-                   m.pile.balance, m.pile.us_per_particle_step, per_second);
+                   m.pile.balance,
+                   o.accuracy_discharge ? fmt::format("{:.2e} ({:.0f}/s)", rate_err, m.discharge_rate) : "-",
+                   m.pile.us_per_particle_step, per_second);
         if (csv)
-            std::fprintf(csv, "%s,%s,%g,%g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+            std::fprintf(csv, "%s,%s,%g,%g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                          backend_name(kind), s.precision.c_str(), fraction, stiffness, m.dt, e_err, tc_err, j_err,
-                         w_err, shape_err, m.pile.balance, m.pile.us_per_particle_step, per_second);
+                         w_err, shape_err, m.pile.balance, rate_err, m.pile.us_per_particle_step, per_second);
         std::fflush(stdout);
     }
     if (csv) std::fclose(csv);

@@ -37,6 +37,7 @@ struct BenchOptions {
     std::vector<std::string> precisions;  ///< precision modes to compare (none: accuracy double, speed the scene's)
     double reference_dt_fraction = 0.05;
     std::string csv;             ///< the accuracy table also as CSV
+    bool accuracy_discharge = false;  ///< the D = 6 d discharge-rate probe (slow: a GPU job)
     bool accuracy_pile = true;   ///< the settled-pile probe (and with it the cost column)
 };
 int bench_command(const BenchOptions& options);

@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--reference-dt", bench.reference_dt_fraction,
                           "the reference time step, in t_R");
     bench_cmd->add_option("--csv", bench.csv, "also write the accuracy table to this CSV file");
+    bench_cmd->add_flag("--discharge", bench.accuracy_discharge,
+                        "accuracy: also the steady discharge rate of a D = 6 d hopper (2,000 spheres; slow)");
     bench_cmd->add_flag("!--no-pile", bench.accuracy_pile,
                         "accuracy: leave out the settled pile (its balance and the cost columns)");
     bench_cmd->add_option("--scene", bench.scene, "scene to benchmark")->check(CLI::ExistingFile);
