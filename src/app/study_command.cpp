@@ -22,12 +22,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// Set by SIGTERM or SIGINT: the replica pool saves its replicas in flight and returns. A
-/// second signal ends the program at once (the handler puts the default one back).
+/// second Ctrl-C ends the program at once (the handler puts the default one back); a repeated
+/// SIGTERM is the same request (`timeout` sends it to the command and again to its process
+/// group, batch systems may repeat it), so it keeps the handler: SIGKILL is the way to force.
 volatile std::sig_atomic_t g_suspend_requested = 0;
 
 void request_suspension(int signal) {
     g_suspend_requested = 1;
-    std::signal(signal, SIG_DFL);
+    if (signal == SIGINT) std::signal(SIGINT, SIG_DFL);
 }
 
 void install_suspend_handlers() {

@@ -36,9 +36,10 @@ with h5py.File(full, "r") as f:
 assert len(reference) == expected, (len(reference), expected)
 
 
-def interrupt(out, sig):
-    """Starts the study into `out`, sends `sig` once a row is journaled and the next replica is
-    in flight; returns the exit code and the rows readable in the file afterwards."""
+def interrupt(out, sig, times=1):
+    """Starts the study into `out`, sends `sig` (`times` times, 0.01 s apart) once a row is
+    journaled and the next replica is in flight; returns the exit code and the rows readable in
+    the file afterwards."""
     journal = out + ".rank0.journal"
     p = subprocess.Popen([hopper, "study", study, "--out", out, "--quiet", "--threads", "1"])
     deadline = time.time() + 300
@@ -46,7 +47,11 @@ def interrupt(out, sig):
         time.sleep(0.05)
     assert os.path.getsize(journal) > 0, "no row was journaled"
     time.sleep(1.5)  # the next replica is in flight
-    p.send_signal(sig)
+    for k in range(times):
+        if k:
+            time.sleep(0.01)
+        if p.poll() is None:
+            p.send_signal(sig)
     code = p.wait()
     readable = rows(out)
     assert len(readable) < expected, "the study finished before it was stopped; nothing was tested"
@@ -68,7 +73,9 @@ inflight = term + ".rank0.inflight.h5"
 for path in (term, term + ".rank0.journal", inflight):
     if os.path.exists(path):
         os.remove(path)
-code, before = interrupt(term, signal.SIGTERM)
+# twice: `timeout` sends SIGTERM to the command and again to its process group, and batch
+# systems may repeat it; a repeated SIGTERM is the same request, not an order to die at once
+code, before = interrupt(term, signal.SIGTERM, times=2)
 assert code == 4, f"a study stopped by SIGTERM exits with 4 (suspended), not {code}"
 assert os.path.exists(inflight), "the suspended study saved no replica in flight"
 resumed = subprocess.run([hopper, "study", study, "--out", term, "--threads", "1"],
