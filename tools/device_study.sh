@@ -7,8 +7,8 @@
 # MINUTES (or LIMIT_S seconds): the replicas in flight are saved there (`<results>.rank0.inflight.h5`) and the next
 # call on the same machine continues them. The results file and its journal are copied to $OUT
 # after each call; when the machine was given back in between, a results file carried in
-# `carried/` (carry it with the call) is the starting point, and the replicas that were in
-# flight start again with the same seeds. Then it prints the progress and makes the report.
+# `carried/` (carry it with the call), else the committed bench/results/<study>.h5, is the
+# starting point, and the replicas that were in flight start again with the same seeds. Then it prints the progress and makes the report.
 set -uo pipefail
 OUT=${OUT:-device-out}
 STUDY=${STUDY:?name the study file}
@@ -22,10 +22,14 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | 
 [[ -f build-gpu/CMakeCache.txt ]] || cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF > "$OUT/build.log" 2>&1
 cmake --build build-gpu -j 16 --target hopper >> "$OUT/build.log" 2>&1 || { tail -30 "$OUT/build.log"; exit 1; }
-if [[ ! -f "$work/$name.h5" ]]; then
-    for f in carried/"$name".h5 carried/"$name".h5.rank0.journal; do
-        [[ -f "$f" ]] && cp "$f" "$work/"
-    done
+if [[ ! -f "$work/$name.h5" ]]; then  # a fresh machine: start from the newest rows we have
+    if [[ -f carried/"$name".h5 ]]; then
+        for f in carried/"$name".h5 carried/"$name".h5.rank0.journal; do
+            [[ -f "$f" ]] && cp "$f" "$work/"
+        done
+    elif [[ -f bench/results/"$name".h5 ]]; then  # the committed rows of earlier sessions
+        cp bench/results/"$name".h5 "$work/"
+    fi
 fi
 t0=$SECONDS
 timeout -s TERM -k 120 "${LIMIT_S:-$((MINUTES * 60))}" build-gpu/hopper study "$STUDY" --backend cuda \
