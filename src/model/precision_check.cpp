@@ -37,7 +37,7 @@ PrecisionAnalysis analyse_precision(const SceneDesc& s) {
     // F = (4/3) Y* sqrt(R*) dn^(3/2) (physics.md 3) carrying F = m g
     // a scene without gravity (impact tests) is judged as if it had earth's: its resting
     // contacts are then the ones a real pile would have
-    const Real weight = s.particle_mass() * std::max<Real>(s.gravity, 9.81);
+    const Real weight = s.particle_mass() * (s.gravity > 0 ? s.gravity : 9.81);
     a.static_overlap = std::pow(3 * weight / (4 * y_pp * std::sqrt(r_star)), 2.0 / 3.0);
     a.slow_impact_overlap = hertz_max_overlap(m_star, r_star, y_pp, PrecisionAnalysis::kSlowImpact);
     return a;
