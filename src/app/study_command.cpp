@@ -8,10 +8,10 @@
 #include <optional>
 
 #include "app/commands.hpp"
-#include "model/precision_check.hpp"
 #include "core/error.hpp"
 #include "io/pool_image_file.hpp"
 #include "io/study_file.hpp"
+#include "model/precision_check.hpp"
 #include "sim/backend_factory.hpp"
 #include "study/study.hpp"
 
@@ -102,13 +102,14 @@ int study_command(const StudyOptions& o) {
         throw RunError("--backend cuda: no CUDA device is visible (check nvidia-smi)");
     if (kind == BackendKind::Cuda && comm.size() > 1) select_gpu_of_rank(comm.rank());
     const bool writer = comm.rank() == 0;
-    for (const StudyConfiguration& c : st.configurations) {
-        const std::string warning = precision_warning(c.scene);
-        if (writer && !warning.empty()) {
-            fmt::print(stderr, "{}", warning);  // the first configuration that needs it says it
-            break;
+    if (writer)
+        for (const StudyConfiguration& c : st.configurations) {
+            const std::string warning = precision_warning(c.scene);
+            if (!warning.empty()) {
+                fmt::print(stderr, "{}", warning);  // the first configuration that needs it says it
+                break;
+            }
         }
-    }
     StudyFile file(out, st, comm.rank(), writer);
     StudyProgress progress(st, file.rows());
     if (writer && !file.rows().empty())

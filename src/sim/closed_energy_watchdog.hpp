@@ -20,8 +20,8 @@ public:
         : m_energy_unit(energy_unit),
           m_slack_per_particle(0.1 * scene.particle_mass() * scene.gravity * scene.diameter) {}
 
-    /// Empty while the energy behaves; otherwise what grew, from what to what, since `since`
-    /// steps (for UnstableRun).
+    /// Empty while the energy behaves; otherwise what grew, from what to what, and within how
+    /// many steps since the previous look (for UnstableRun).
     std::string look(const StageState& stage, int64_t kinetic, int64_t potential, int64_t active);
     void reset() { m_valid = false; }
 

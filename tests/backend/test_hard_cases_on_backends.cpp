@@ -44,66 +44,67 @@ pour:
 )" + list);
 }
 
+constexpr Precision kModes[] = {Precision::Double, Precision::Mixed, Precision::Float};
+
 // 1, 5 and 10 m/s (up to ten times the pour's impacts; 10 m/s leaves 3.8 steps per collision)
 // between particles and on a wall at dt = 5e-7 s, over 8 entry phases each: every value stays
 // finite, no energy is created (restitution <= 1), the overlap stays below 2 % of the radius
 // (Hertz: 1.2 % at 10 m/s), and the restitution stays within 0.1 of the set 0.8.
-constexpr Precision kModes[] = {Precision::Double, Precision::Mixed, Precision::Float};
-
 TEST_P(HardCasesOnBackends, FastImpactsAtTheStudyTimeStepStayStable) {
     for (const Precision mode : kModes)
-    for (const bool pair : {true, false})
-        for (const Real v : {1.0, 5.0, 10.0}) {
-            Real lo = 2, hi = 0, deepest = 0;
-            for (int k = 0; k < 8; ++k) {
-                test::Engine e(fast_impact(pair, v, (k + 0.5) / 8, mode), true, kind());
-                bool touched = false;
-                for (int s = 0; s < 20000; ++s) {
-                    e.advance(1);
-                    const SimState st = e.state();
-                    const ParticleStore& p = st.particles;
-                    const Real overlap = pair ? 1e-3 - norm(p.position[1] - p.position[0]) : 5e-4 - p.position[0].z;
-                    ASSERT_TRUE(std::isfinite(overlap) && std::isfinite(norm(p.velocity[0])));
-                    deepest = std::max(deepest, overlap);
-                    if (overlap > 0) touched = true;
-                    else if (touched) {
-                        const Real out = pair ? p.velocity[1].x - p.velocity[0].x : p.velocity[0].z;
-                        lo = std::min(lo, out / v);
-                        hi = std::max(hi, out / v);
-                        break;
+        for (const bool pair : {true, false})
+            for (const Real v : {1.0, 5.0, 10.0}) {
+                Real lo = 2, hi = 0, deepest = 0;
+                for (int k = 0; k < 8; ++k) {
+                    test::Engine e(fast_impact(pair, v, (k + 0.5) / 8, mode), true, kind());
+                    bool touched = false;
+                    for (int s = 0; s < 20000; ++s) {
+                        e.advance(1);
+                        const SimState st = e.state();
+                        const ParticleStore& p = st.particles;
+                        const Real overlap = pair ? 1e-3 - norm(p.position[1] - p.position[0]) : 5e-4 - p.position[0].z;
+                        ASSERT_TRUE(std::isfinite(overlap) && std::isfinite(norm(p.velocity[0])));
+                        deepest = std::max(deepest, overlap);
+                        if (overlap > 0) touched = true;
+                        else if (touched) {
+                            const Real out = pair ? p.velocity[1].x - p.velocity[0].x : p.velocity[0].z;
+                            lo = std::min(lo, out / v);
+                            hi = std::max(hi, out / v);
+                            break;
+                        }
                     }
+                    ASSERT_TRUE(touched);
                 }
-                ASSERT_TRUE(touched);
+                SCOPED_TRACE(fmt::format("{} at {} m/s, precision {}", pair ? "pair" : "wall", v,
+                                         precision_name(mode)));
+                std::printf("%s, %s at %g m/s: restitution %.4f .. %.4f, deepest overlap %.3g R\n",
+                            precision_name(mode), pair ? "pair" : "wall", v, lo, hi, deepest / 5e-4);
+                EXPECT_LE(hi, 1.0) << "energy was created";
+                EXPECT_GE(lo, 0.7);
+                EXPECT_LE(hi, 0.9);
+                EXPECT_LT(deepest, 0.02 * 5e-4);
             }
-            SCOPED_TRACE(fmt::format("{} at {} m/s, precision {}", pair ? "pair" : "wall", v,
-                                     precision_name(mode)));
-            std::printf("%s, %s at %g m/s: restitution %.4f .. %.4f, deepest overlap %.3g R\n",
-                        precision_name(mode), pair ? "pair" : "wall", v, lo, hi, deepest / 5e-4);
-            EXPECT_LE(hi, 1.0) << "energy was created";
-            EXPECT_GE(lo, 0.7);
-            EXPECT_LE(hi, 0.9);
-            EXPECT_LT(deepest, 0.02 * 5e-4);
-        }
 }
 
 // A pile far too soft for its weight (E = 5 kPa): its contacts sink past 10 % of a radius and
 // the watchdog stops the run, naming the limit and the particles.
 TEST_P(HardCasesOnBackends, WatchdogStopsAContactThatGoesTooDeep) {
     for (const Precision mode : kModes) {
-    SCOPED_TRACE(precision_name(mode));
-    SceneDesc s = test::lattice_pile();
-    s = test::scene(std::string(s.text).replace(s.text.find("young_modulus: 0.7e9"), 20, "young_modulus: 5.0e3") +
-                    "\nprecision: " + precision_name(mode) + "\n");
-    ReplicaRun run(s, make_backend(kind(), derive_features(s), make_sim_params(s)));
-    try {
-        run.run();
-        FAIL() << "the soft pile ran to its end";
-    } catch (const UnstableRun& e) {
-        const std::string msg = e.what();
-        EXPECT_NE(msg.find("overlaps by"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("of a particle radius, beyond the limit 0.1"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("particle "), std::string::npos) << msg;
-    }
+        SCOPED_TRACE(precision_name(mode));
+        const SceneDesc pile = test::lattice_pile();
+        const SceneDesc s = test::scene(
+            std::string(pile.text).replace(pile.text.find("young_modulus: 0.7e9"), 20, "young_modulus: 5.0e3") +
+            "\nprecision: " + precision_name(mode) + "\n");
+        ReplicaRun run(s, make_backend(kind(), derive_features(s), make_sim_params(s)));
+        try {
+            run.run();
+            FAIL() << "the soft pile ran to its end";
+        } catch (const UnstableRun& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find("overlaps by"), std::string::npos) << msg;
+            EXPECT_NE(msg.find("of a particle radius, beyond the limit 0.1"), std::string::npos) << msg;
+            EXPECT_NE(msg.find("particle "), std::string::npos) << msg;
+        }
     }
 }
 
