@@ -102,6 +102,7 @@ add_library(hopper_core STATIC
   src/sim/comm.cpp
   src/sim/gather_state.cpp
   src/study/study.cpp
+  src/study/wall_time_budget.cpp
   src/io/study_file.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp

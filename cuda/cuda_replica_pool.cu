@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -44,6 +45,7 @@ public:
         auto fill = [&](int s) {
             while (next < jobs.size() && taken[next]) ++next;
             if (next >= jobs.size()) return;
+            if (suspension && !suspension->admits(jobs[next].configuration)) return;  // draining
             start(s, jobs[next]);
             energy[s].reset();
             taken[next] = true;
@@ -86,7 +88,8 @@ public:
                 fill(s);
             }
         }
-        return true;
+        // drained with jobs left (a wall-time budget): nothing in flight to save
+        return std::find(taken.begin(), taken.end(), false) == taken.end();
     }
 
     void load_all(const SimState& state, bool baffle_closed) override {

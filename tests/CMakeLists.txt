@@ -29,6 +29,7 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_ownership_map.cpp
   unit/test_scene.cpp
   unit/test_study.cpp
+  unit/test_wall_time_budget.cpp
   unit/test_study_file.cpp
   unit/test_closed_energy_watchdog.cpp
   unit/test_precision.cpp)

@@ -3,12 +3,13 @@
 # repository root; what is under $OUT comes back):
 #   STUDY=input/studies/flat_orifice_200.yaml MINUTES=8 POOL=32 bash tools/device_study.sh
 # builds (CUDA, Release) into build-gpu/, runs `hopper study` on the GPU with its files in
-# build-gpu/study/ (kept while the machine stays warm) and suspends it with SIGTERM after
-# MINUTES (or LIMIT_S seconds): the replicas in flight are saved there (`<results>.rank0.inflight.h5`) and the next
-# call on the same machine continues them. The results file and its journal are copied to $OUT
+# build-gpu/study/ (kept while the machine stays warm) with a wall-time budget of MINUTES (or
+# LIMIT_S seconds): the pool drains towards its end, and the replicas still in flight are
+# saved there (`<results>.rank0.inflight.h5`); the next call on the same machine continues them. The results file and its journal are copied to $OUT
 # after each call; when the machine was given back in between, a results file carried in
 # `carried/` (carry it with the call), else the committed bench/results/<study>.h5, is the
-# starting point, and the replicas that were in flight start again with the same seeds. Then it prints the progress and makes the report.
+# starting point, and the replicas that were in flight start again with the same seeds. Then it
+# prints the progress (and with REPORT=1 makes the figures).
 set -uo pipefail
 OUT=${OUT:-device-out}
 STUDY=${STUDY:?name the study file}
@@ -32,12 +33,16 @@ if [[ ! -f "$work/$name.h5" ]]; then  # a fresh machine: start from the newest r
     fi
 fi
 t0=$SECONDS
-timeout -s TERM -k 120 "${LIMIT_S:-$((MINUTES * 60))}" build-gpu/hopper study "$STUDY" --backend cuda \
-    --pool-size "$POOL" --out "$work/$name.h5" --progress-every 60 2> "$OUT/progress.log"
+budget=${LIMIT_S:-$((MINUTES * 60))}  # the pool drains before it (no replica is left half done)
+timeout -s TERM -k 60 $((budget + 60)) build-gpu/hopper study "$STUDY" --backend cuda \
+    --pool-size "$POOL" --out "$work/$name.h5" --progress-every 60 --wall-time "$budget" \
+    2> "$OUT/progress.log"
 echo "hopper study: rc=$? after $((SECONDS - t0)) s (0: done, 4: suspended; run again to continue)"
 tail -n 12 "$OUT/progress.log"
 ls -la "$work"
 for f in "$work/$name.h5" "$work/$name.h5.rank0.journal"; do [[ -f "$f" ]] && cp "$f" "$OUT/"; done
-python3 tools/report "$OUT/$name.h5" --out "$OUT/figures" --bootstrap 200 > /dev/null 2>&1 &&
-    tar -czf "$OUT/figures.tar.gz" -C "$OUT" figures && rm -rf "$OUT/figures"
+if [[ -n "${REPORT:-}" ]]; then  # the figures (also made here from the rows brought back)
+    python3 tools/report "$OUT/$name.h5" --out "$OUT/figures" --bootstrap 200 > /dev/null 2>&1 &&
+        tar -czf "$OUT/figures.tar.gz" -C "$OUT" figures && rm -rf "$OUT/figures"
+fi
 ls -la "$OUT"

@@ -50,6 +50,7 @@ struct StudyOptions {
     int pool_size = 0;            ///< replicas advanced at once on the GPU (0: up to 1024)
     int threads = 0;
     double progress_every = 30;   ///< seconds between progress reports
+    double wall_time = 0;         ///< seconds this run may take (0: no limit); see WallTimeBudget
     bool quiet = false;
 };
 int study_command(const StudyOptions& options);

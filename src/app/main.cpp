@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <map>
+#include <string>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -94,6 +96,11 @@ int main(int argc, char** argv) {
     study_cmd->add_option("--threads,-t", study.threads, "CPU threads (default: all cores)")
         ->check(CLI::NonNegativeNumber);
     study_cmd->add_option("--progress-every", study.progress_every, "seconds between progress reports")
+        ->check(CLI::PositiveNumber);
+    study_cmd->add_option("--wall-time", study.wall_time,
+                          "stop after this long (seconds, or with a unit: 90m, 2h); replicas that "
+                          "would not end in time are not started, the rest are saved to continue")
+        ->transform(CLI::AsNumberWithUnit(std::map<std::string, double>{{"s", 1}, {"m", 60}, {"h", 3600}}))
         ->check(CLI::PositiveNumber);
     study_cmd->add_flag("--quiet,-q", study.quiet, "no progress reports");
 

@@ -14,6 +14,7 @@
 #include "model/precision_check.hpp"
 #include "sim/backend_factory.hpp"
 #include "study/study.hpp"
+#include "study/wall_time_budget.hpp"
 
 namespace hopper {
 
@@ -158,6 +159,20 @@ int study_command(const StudyOptions& o) {
     }
     install_suspend_handlers();
 
+    const Clock::time_point run_start = Clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - run_start).count(); };
+    WallTimeBudget budget(o.wall_time, file.rows());
+    bool draining = false;  // said once
+    auto admit = [&](int configuration) {
+        if (budget.admits(configuration, elapsed())) return true;
+        if (!draining && writer && !o.quiet)
+            fmt::print(stderr, "wall-time budget: {:.0f} of {:.0f} s left, a replica takes about "
+                       "{:.0f} s: no new replicas, the pool drains\n",
+                       o.wall_time - elapsed(), o.wall_time, budget.expected_seconds(configuration));
+        draining = true;
+        return false;
+    };
+
     auto last_report = Clock::now();
     bool suspended = false;
     for (const std::string& key : group_order) {
@@ -170,7 +185,8 @@ int study_command(const StudyOptions& o) {
         auto pool = make_replica_pool(kind, *jobs.front().scene, std::max(1, slots));
         Suspension suspension;
         suspension.resume = resume;
-        suspension.requested = [] { return g_suspend_requested != 0; };
+        suspension.requested = [&] { return g_suspend_requested != 0 || budget.spent(elapsed()); };
+        suspension.admit = admit;
         suspension.save = [&](const PoolImage& image) {
             write_pool_image(inflight, fingerprint(key), image);
         };
@@ -178,6 +194,7 @@ int study_command(const StudyOptions& o) {
             ReplicaResult r = result;
             r.configuration = config_of.at(job.scene);
             file.append(r);
+            budget.finished(r);
             const std::chrono::duration<double> since = Clock::now() - last_report;
             if (writer && !o.quiet && since.count() >= o.progress_every) {
                 progress.report(file.rows());
@@ -201,9 +218,10 @@ int study_command(const StudyOptions& o) {
     }
     if (!suspended) return kExitOk;
     if (writer)
-        fmt::print("study suspended: {} of {} replicas done, in {}; the replicas in flight are "
-                   "saved in {}; run the same command to continue\n",
-                   file.rows().size(), total, out, inflight);
+        fmt::print("study suspended: {} of {} replicas done, in {}; {}; run the same command to "
+                   "continue\n", file.rows().size(), total, out,
+                   std::filesystem::exists(inflight) ? "the replicas in flight are saved in " + inflight
+                                                     : std::string("no replica was in flight"));
     return kExitSuspended;
 }
 

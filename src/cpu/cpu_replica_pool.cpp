@@ -36,6 +36,8 @@ public:
                 suspension->save(PoolImage{name(), {PoolImage::Slot{}}, {}, {}});
                 return false;
             }
+            if (k != resumed && suspension && !suspension->admits(job.configuration))
+                return false;  // drained: a wall-time budget that this replica would outlast
             const SceneDesc& scene = *job.scene;
             ReplicaRun run(scene, make_cpu_backend(derive_features(scene), make_sim_params(scene)),
                            job.replica);

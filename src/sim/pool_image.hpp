@@ -37,6 +37,11 @@ struct Suspension {
     const PoolImage* resume = nullptr;     ///< replicas in flight from an earlier stop, or none
     std::function<bool()> requested;       ///< polled whenever the host looks at the replicas
     std::function<void(const PoolImage&)> save;  ///< receives the image once requested() is true
+    /// Asked before a slot takes a job of this configuration; false: the slot stays empty and
+    /// the pool drains (a wall-time budget that the job would outlast). Null: always.
+    std::function<bool(int configuration)> admit;
+
+    bool admits(int configuration) const { return !admit || admit(configuration); }
 };
 
 }  // namespace hopper

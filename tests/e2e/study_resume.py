@@ -4,6 +4,8 @@ readable, start the same command again, and compare: the resumed file must hold 
 the uninterrupted one (all fields but the wall time), and no journal may be left. Then the
 same with SIGTERM, which suspends the study: exit code 4, the replica in flight saved beside
 the results, continued from there by the next run, which must again give the reference rows.
+Last, a wall-time budget of 1.5 replicas: the run starts no replica it expects to outlast the
+budget, drains, exits with 4, and the next run completes the rows.
 
     study_resume.py HOPPER STUDY WORKDIR
 """
@@ -86,3 +88,27 @@ assert rows(term) == reference, "the suspended and continued study's rows differ
 assert not os.path.exists(inflight), "the saved replicas in flight were left behind"
 print(f"suspended with {len(before)} of {expected} rows done and a replica in flight; continued "
       f"from the saved state: all rows equal to the uninterrupted run's")
+
+budgeted = os.path.join(work, "budgeted.h5")
+for path in (budgeted, budgeted + ".rank0.journal", budgeted + ".rank0.inflight.h5"):
+    if os.path.exists(path):
+        os.remove(path)
+with h5py.File(full, "r") as f:  # the first replica to run is replica 0 of configuration 0
+    r = f["results"][...]
+    first = float(r["wall_seconds"][(r["configuration"] == 0) & (r["replica"] == 0)][0])
+budget = 1.5 * first  # the second is expected to take as long as the first: not started
+t0 = time.time()
+run = subprocess.run([hopper, "study", study, "--out", budgeted, "--threads", "1",
+                      "--wall-time", f"{budget:.3f}s"], capture_output=True, text=True)
+took = time.time() - t0
+assert run.returncode == 4, f"a study out of wall time exits with 4, not {run.returncode}: {run.stderr}"
+done = rows(budgeted)
+assert 0 < len(done) < expected, len(done)
+if took < budget:  # the first replica ended in time: the second was expected not to
+    assert "no new replicas, the pool drains" in run.stderr, run.stderr
+    assert not os.path.exists(budgeted + ".rank0.inflight.h5"), "a drained pool has nothing in flight"
+    assert "no replica was in flight" in run.stdout, run.stdout
+subprocess.run([hopper, "study", study, "--out", budgeted, "--quiet", "--threads", "1"], check=True)
+assert rows(budgeted) == reference, "the budgeted and completed study's rows differ"
+print(f"wall-time budget {budget:.1f} s (1.5 first replicas): stopped after {took:.1f} s with "
+      f"{len(done)} of {expected} rows; the next run completed them")
