@@ -2,14 +2,15 @@
 # A study on the device machine, continued across calls (the device tool runs it from the
 # repository root; what is under $OUT comes back):
 #   STUDY=input/studies/flat_orifice_200.yaml MINUTES=8 POOL=32 bash tools/device_study.sh
-# builds (CUDA, Release) into build-gpu/, runs `hopper study` on the GPU with its files in
-# build-gpu/study/ (kept while the machine stays warm) with a wall-time budget of MINUTES (or
-# LIMIT_S seconds): the pool drains towards its end, and the replicas still in flight are
-# saved there (`<results>.rank0.inflight.h5`); the next call on the same machine continues them. The results file and its journal are copied to $OUT
-# after each call; when the machine was given back in between, a results file carried in
-# `carried/` (carry it with the call), else the committed bench/results/<study>.h5, is the
-# starting point, and the replicas that were in flight start again with the same seeds. Then it
-# prints the progress (and with REPORT=1 makes the figures).
+# builds (CUDA, Release) into build-gpu/ and runs `hopper study` on the GPU for MINUTES (or
+# LIMIT_S seconds) with its files in build-gpu/study/ (kept while the machine stays warm);
+# SIGTERM then saves the replicas in flight there (`<results>.rank0.inflight.h5`) and the next
+# call on the same machine continues them. With DRAIN=1 the time is a wall-time budget the pool
+# drains towards (for the last call of a lease). The results file and its journal are copied
+# to $OUT after each call; when the machine was given back in between, a results file carried
+# in `carried/` (carry it with the call), else the committed bench/results/<study>.h5, is the
+# starting point, and the replicas that were in flight start again with the same seeds. Then
+# it prints the progress (and with REPORT=1 makes the figures).
 set -uo pipefail
 OUT=${OUT:-device-out}
 STUDY=${STUDY:?name the study file}
@@ -33,9 +34,13 @@ if [[ ! -f "$work/$name.h5" ]]; then  # a fresh machine: start from the newest r
     fi
 fi
 t0=$SECONDS
-budget=${LIMIT_S:-$((MINUTES * 60))}  # the pool drains before it (no replica is left half done)
-timeout -s TERM -k 60 $((budget + 60)) build-gpu/hopper study "$STUDY" --backend cuda \
-    --pool-size "$POOL" --out "$work/$name.h5" --progress-every 60 --wall-time "$budget" \
+budget=${LIMIT_S:-$((MINUTES * 60))}
+# DRAIN=1 for the last call of a lease (its replicas in flight would be lost with the machine):
+# the pool drains before the budget ends. Otherwise the pool stays full and the replicas in
+# flight are saved for the next call on the same machine (draining would waste its slots).
+drain=(); [[ -n "${DRAIN:-}" ]] && drain=(--wall-time "$budget")
+timeout -s TERM -k 60 "$budget" build-gpu/hopper study "$STUDY" --backend cuda \
+    --pool-size "$POOL" --out "$work/$name.h5" --progress-every 60 "${drain[@]}" \
     2> "$OUT/progress.log"
 echo "hopper study: rc=$? after $((SECONDS - t0)) s (0: done, 4: suspended; run again to continue)"
 tail -n 12 "$OUT/progress.log"
