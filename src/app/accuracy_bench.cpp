@@ -310,12 +310,15 @@ int bench_accuracy(const BenchOptions& o) {
         const double w_err = relative(m.oblique.spin, ref.oblique.spin);
         const double per_second = m.pile.us_per_particle_step * 1e-6 / m.dt;
         const double rate_err = o.accuracy_discharge ? relative(m.discharge_rate, ref.discharge_rate) : 0;
-        fmt::print("| {} | {:g} | {:g} | {:.3g} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} "
-                   "| {} | {:.3f} | {:.3g} |\n",
+        // without the pile nothing is timed: its columns say so rather than print zeros
+        const bool piled = o.accuracy_pile;
+        fmt::print("| {} | {:g} | {:g} | {:.3g} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {} "
+                   "| {} | {} | {} |\n",
                    s.precision, fraction, stiffness, m.dt, e_err, tc_err, j_err, w_err, shape_err,
-                   m.pile.balance,
+                   piled ? fmt::format("{:.2e}", m.pile.balance) : "-",
                    o.accuracy_discharge ? fmt::format("{:.2e} ({:.0f}/s)", rate_err, m.discharge_rate) : "-",
-                   m.pile.us_per_particle_step, per_second);
+                   piled ? fmt::format("{:.3f}", m.pile.us_per_particle_step) : "-",
+                   piled ? fmt::format("{:.3g}", per_second) : "-");
         if (csv)
             std::fprintf(csv, "%s,%s,%g,%g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                          backend_name(kind), s.precision.c_str(), fraction, stiffness, m.dt, e_err, tc_err, j_err,
