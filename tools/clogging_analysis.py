@@ -118,10 +118,23 @@ def fit_critical_angle(theta, clogged, total):
     return float(best.x[0]), float(np.exp(best.x[1]))
 
 
-def load(paths):
+def complete_prefix(replicas):
+    """The number of replicas 0, 1, ... present without a gap. A partial study's rows past its
+    first missing replica are biased to short replicas (the long ones are still running, or were
+    lost with a machine and start again), so only this prefix is an unbiased sample."""
+    present = set(int(r) for r in replicas)
+    k = 0
+    while k in present:
+        k += 1
+    return k
+
+
+def load(paths, prefix_only=True):
     """Configurations (dicts) and, per configuration, the clogged sizes and the censored count.
-    Several files of the same study (e.g. split runs) are merged by configuration index."""
-    configs, sizes, censored = {}, defaultdict(list), defaultdict(int)
+    Several files of the same study (e.g. split runs) are merged by configuration index. With
+    `prefix_only`, only each configuration's complete prefix of replica indices is counted
+    (complete_prefix); configs[k]["set_aside"] says how many rows were left out."""
+    configs, rows = {}, defaultdict(list)
     for path in paths:
         with h5py.File(path, "r") as f:
             for c in f["configurations"][...]:
@@ -129,11 +142,17 @@ def load(paths):
                 label = f["scenes"][str(k)].attrs["label"]
                 configs[k] = dict(index=k, D=c["orifice_diameter"] / c["diameter"],
                                   theta=float(c["cone_angle"]), N=int(c["particles"]),
-                                  label=label.decode() if isinstance(label, bytes) else str(label))
+                                  label=label.decode() if isinstance(label, bytes) else str(label),
+                                  set_aside=0)
             for r in f["results"][...]:
-                k = int(r["configuration"])
-                if r["censored"]:
-                    censored[k] += 1
-                else:
-                    sizes[k].append(int(r["avalanche_size"]))
-    return configs, {k: np.array(v, dtype=np.int64) for k, v in sizes.items()}, censored
+                rows[int(r["configuration"])].append(
+                    (int(r["replica"]), bool(r["censored"]), int(r["avalanche_size"])))
+    sizes, censored = {}, defaultdict(int)
+    for k, rs in rows.items():
+        limit = complete_prefix(r for r, _, _ in rs) if prefix_only else float("inf")
+        kept = [(c, s) for r, c, s in rs if r < limit]
+        if k in configs:
+            configs[k]["set_aside"] = len(rs) - len(kept)
+        censored[k] = sum(c for c, _ in kept)
+        sizes[k] = np.array([s for c, s in kept if not c], dtype=np.int64)
+    return configs, sizes, censored

@@ -4,7 +4,9 @@
     recover each p and Dc, gamma within the stated tolerances, its bootstrap intervals must
     contain the true values, and censored rows must not count as clogs;
   - six cone angles whose clogging probability falls as a logistic around theta_c = 78 deg
-    (width 2 deg), the rest censored: the report must recover theta_c within 1.5 deg.
+    (width 2 deg), the rest censored: the report must recover theta_c within 1.5 deg;
+  - a partial study: rows past a configuration's first missing replica are set aside, unless
+    --all-rows.
 
     test_report.py REPORT WORKDIR
 """
@@ -82,3 +84,16 @@ for prefix in ("fig1_", "fig2_", "fig3_", "fig4_", "fig5_", "fig6_"):
     assert any(n.startswith(prefix) and os.path.getsize(os.path.join(out, n)) > 1000 for n in pngs), prefix
 print(f"recovered: p per D within its interval, Dc = {dc:.3f} (true {DC}), gamma = {gamma:.3f} "
       f"(true {GAMMA}), theta_c = {tc:.2f} deg (true {THETA_C}); {len(pngs)} figures")
+
+# a partial study: replicas 0-99 done, 100 missing (still running), 101-149 done and all short
+# (the survivors a partial run favours): only the first 100 count
+partial_rows = [(0, 1, r, int(s), 0.1, 0, 1) for r, s in enumerate(rng.geometric(1 / 41, size=100) - 1)]
+partial_rows += [(0, 1, r, 0, 0.1, 0, 1) for r in range(101, 150)]
+partial = os.path.join(work, "partial.h5")
+synthetic_results.write(partial, [(0, 3e-3, 0.0, 5000, 0.3, 5.0, d)], partial_rows, lambda c: "D = 3 d")
+for extra, clogged, aside in (([], 100, 49), (["--all-rows"], 149, 0)):
+    fig_dir = os.path.join(work, "partial" + "".join(extra))
+    subprocess.run([report, partial, "--out", fig_dir, "--bootstrap", "0"] + extra, check=True)
+    row = list(csv.DictReader(open(os.path.join(fig_dir, "summary.csv"))))[0]
+    assert (int(row["clogged"]), int(row["set_aside"])) == (clogged, aside), (extra, row)
+print("a partial study: the 49 rows past the missing replica 100 set aside (all rows with --all-rows)")
