@@ -90,9 +90,11 @@ public:
     /// Bytes of device memory held.
     std::size_t device_bytes() const;
 
-    /// The whole engine as named bytes: every device buffer but the scratch space, and the
-    /// host's exit count (waits for the device). An engine of the same shape that loads it
-    /// continues bit for bit: a suspended replica pool resumes this way.
+    /// The whole engine as named bytes: every device buffer but the scratch space and the
+    /// buffers a rebuild writes before reading (cell keys, cell bounds), the current contact
+    /// rows with their used entries only, and the host's exit count (waits for the device). An
+    /// engine of the same shape that loads it continues bit for bit: a suspended replica pool
+    /// resumes this way.
     using Image = std::vector<std::pair<std::string, std::vector<uint8_t>>>;
     void save_image(Image& out);
     /// Throws RunError when the image is of an engine of another shape.

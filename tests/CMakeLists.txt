@@ -30,6 +30,8 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_scene.cpp
   unit/test_study.cpp
   unit/test_wall_time_budget.cpp
+  unit/test_padded_rows.cpp
+  unit/test_compressed_bytes.cpp
   unit/test_study_file.cpp
   unit/test_closed_energy_watchdog.cpp
   unit/test_precision.cpp)

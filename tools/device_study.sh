@@ -9,7 +9,8 @@
 # drains towards (for the last call of a lease). The results file and its journal are copied
 # to $OUT after each call; when the machine was given back in between, a results file carried
 # in `carried/` (carry it with the call), else the committed bench/results/<study>.h5, is the
-# starting point, and the replicas that were in flight start again with the same seeds. Then
+# starting point, with the replicas in flight of its last call when they came back in pieces
+# (carried/<study>.h5.rank0.inflight.partNN; else they start again with the same seeds). Then
 # it prints the progress (and with REPORT=1 makes the figures).
 set -uo pipefail
 OUT=${OUT:-device-out}
@@ -19,16 +20,21 @@ POOL=${POOL:-32}
 name=$(basename "$STUDY" .yaml)
 work=build-gpu/study
 mkdir -p "$OUT" "$work"
-nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
+log="$OUT/progress.log"  # the card, then the study's progress (few files come back: at most 8)
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$log"
 # a build folder already configured (by tools/device_check.sh in the same call) is reused
-[[ -f build-gpu/CMakeCache.txt ]] || cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF > "$OUT/build.log" 2>&1
-cmake --build build-gpu -j 16 --target hopper >> "$OUT/build.log" 2>&1 || { tail -30 "$OUT/build.log"; exit 1; }
+{ [[ -f build-gpu/CMakeCache.txt ]] || cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF; cmake --build build-gpu -j 16 --target hopper; } \
+    > /tmp/build.log 2>&1 || { tail -30 /tmp/build.log; cp /tmp/build.log "$OUT/"; exit 1; }
+inflight="$work/$name.h5.rank0.inflight.h5"
 if [[ ! -f "$work/$name.h5" ]]; then  # a fresh machine: start from the newest rows we have
     if [[ -f carried/"$name".h5 ]]; then
         for f in carried/"$name".h5 carried/"$name".h5.rank0.journal; do
             [[ -f "$f" ]] && cp "$f" "$work/"
         done
+        # the replicas in flight of the last call of an earlier lease, in pieces
+        parts=(carried/"$name".h5.rank0.inflight.part*)
+        [[ -f "${parts[0]}" ]] && cat "${parts[@]}" > "$inflight" && echo "replicas in flight carried in"
     elif [[ -f bench/results/"$name".h5 ]]; then  # the committed rows of earlier sessions
         cp bench/results/"$name".h5 "$work/"
     fi
@@ -41,11 +47,20 @@ budget=${LIMIT_S:-$((MINUTES * 60))}
 drain=(); [[ -n "${DRAIN:-}" ]] && drain=(--wall-time "$budget")
 timeout -s TERM -k 60 "$budget" build-gpu/hopper study "$STUDY" --backend cuda \
     --pool-size "$POOL" --out "$work/$name.h5" --progress-every 60 "${drain[@]}" \
-    2> "$OUT/progress.log"
+    2>> "$log"
 echo "hopper study: rc=$? after $((SECONDS - t0)) s (0: done, 4: suspended; run again to continue)"
-tail -n 12 "$OUT/progress.log"
+tail -n 12 "$log"
 ls -la "$work"
 for f in "$work/$name.h5" "$work/$name.h5.rank0.journal"; do [[ -f "$f" ]] && cp "$f" "$OUT/"; done
+# the saved replicas in flight come back in pieces of 15 MiB when they fit (4 pieces); carry
+# them in carried/ to continue them on the next lease
+if [[ -f "$inflight" ]]; then
+    if (( $(stat -c %s "$inflight") <= 4 * 15 * 1024 * 1024 )); then
+        split -b 15M -d -a 2 "$inflight" "$OUT/$name.h5.rank0.inflight.part"
+    else
+        echo "the replicas in flight ($(stat -c %s "$inflight") bytes) are too large to come back; a smaller POOL fits"
+    fi
+fi
 if [[ -n "${REPORT:-}" ]]; then  # the figures (also made here from the rows brought back)
     python3 tools/report "$OUT/$name.h5" --out "$OUT/figures" --bootstrap 200 > /dev/null 2>&1 &&
         tar -czf "$OUT/figures.tar.gz" -C "$OUT" figures && rm -rf "$OUT/figures"

@@ -1,5 +1,7 @@
 #include "io/hdf5_handle.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 
 namespace hopper {
@@ -152,6 +154,35 @@ std::vector<int64_t> h5_read_ints(hid_t parent, const std::string& name) {
 }
 std::vector<uint8_t> h5_read_bytes(hid_t parent, const std::string& name) {
     return read_array<uint8_t>(parent, name, H5T_NATIVE_UINT8, 1);
+}
+void h5_write_compressed_bytes(hid_t parent, const std::string& name, const std::vector<uint8_t>& v) {
+    // as unsigned words, so the shuffle filter groups the bytes of equal significance (the
+    // exponents of doubles, the high bytes of indices), which deflate then packs well
+    const std::size_t word = v.size() % 8 == 0 ? 8 : v.size() % 4 == 0 ? 4 : 1;
+    const hid_t type = word == 8 ? H5T_NATIVE_UINT64 : word == 4 ? H5T_NATIVE_UINT32 : H5T_NATIVE_UINT8;
+    if (h5_exists(parent, name)) H5Ldelete(parent, name.c_str(), H5P_DEFAULT);
+    const hsize_t count = v.size() / word;
+    H5Handle space(H5Screate_simple(1, &count, nullptr));
+    H5Handle props(H5Pcreate(H5P_DATASET_CREATE));
+    if (count > 0) {
+        const hsize_t chunk = std::min<hsize_t>(count, (hsize_t{1} << 20) / word);
+        h5_check(H5Pset_chunk(props, 1, &chunk), name);
+        h5_check(H5Pset_shuffle(props), name);
+        h5_check(H5Pset_deflate(props, 3), name);
+    }
+    H5Handle set(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, props, H5P_DEFAULT),
+                 name.c_str());
+    if (count > 0) h5_check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
+}
+std::vector<uint8_t> h5_read_raw_bytes(hid_t parent, const std::string& name) {
+    H5Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), name.c_str());
+    H5Handle space(H5Dget_space(set));
+    H5Handle stored(H5Dget_type(set));
+    H5Handle type(H5Tget_native_type(stored, H5T_DIR_ASCEND));
+    const hssize_t count = H5Sget_simple_extent_npoints(space);
+    std::vector<uint8_t> out(static_cast<std::size_t>(count) * H5Tget_size(type));
+    if (count > 0) h5_check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), name);
+    return out;
 }
 std::vector<Vec3> h5_read_vec3(hid_t parent, const std::string& name) {
     const std::vector<double> flat = read_array<double>(parent, name, H5T_NATIVE_DOUBLE, 3);

@@ -49,6 +49,10 @@ void h5_write(hid_t parent, const std::string& name, const std::vector<Vec3>& v)
 std::vector<double> h5_read_doubles(hid_t parent, const std::string& name);
 std::vector<int64_t> h5_read_ints(hid_t parent, const std::string& name);
 std::vector<uint8_t> h5_read_bytes(hid_t parent, const std::string& name);
+/// Raw bytes as a compressed dataset (deflate with byte shuffle over 8-, 4- or 1-byte words,
+/// whichever divides the size), read back by h5_read_raw_bytes: for large binary images.
+void h5_write_compressed_bytes(hid_t parent, const std::string& name, const std::vector<uint8_t>& v);
+std::vector<uint8_t> h5_read_raw_bytes(hid_t parent, const std::string& name);
 std::vector<Vec3> h5_read_vec3(hid_t parent, const std::string& name);
 
 }  // namespace hopper

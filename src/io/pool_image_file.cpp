@@ -9,7 +9,7 @@
 namespace hopper {
 
 namespace {
-constexpr int64_t kPoolImageFormat = 1;
+constexpr int64_t kPoolImageFormat = 2;  ///< 2: compact rows, compressed buffers
 }
 
 void write_pool_image(const std::string& path, const std::string& fingerprint,
@@ -38,7 +38,7 @@ void write_pool_image(const std::string& path, const std::string& fingerprint,
             write_replica_snapshot(g, image.replicas[k]);
         }
         H5Handle device = h5_open_or_create_group(f, "device");
-        for (const auto& [name, bytes] : image.device) h5_write(device, name, bytes);
+        for (const auto& [name, bytes] : image.device) h5_write_compressed_bytes(device, name, bytes);
     }
     std::filesystem::rename(tmp, path);
 }
@@ -78,7 +78,7 @@ std::optional<PoolImage> read_pool_image(const std::string& path, const std::str
     for (hsize_t k = 0; k < info.nlinks; ++k) {
         char name[256];
         H5Lget_name_by_idx(device, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
-        image.device.emplace_back(name, h5_read_bytes(device, name));
+        image.device.emplace_back(name, h5_read_raw_bytes(device, name));
     }
     return image;
 }

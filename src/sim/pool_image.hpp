@@ -18,8 +18,8 @@ struct ReplicaSnapshot {
 
 /// A replica pool stopped with replicas in flight: which job each slot held, and the state
 /// that continues them, so a suspended study loses no simulated time when it is resumed. The
-/// CPU pool keeps its one replica as a snapshot; the GPU pool keeps its whole engine (every
-/// device buffer's bytes), which a pool of the same shape loads back exactly.
+/// CPU pool keeps its one replica as a snapshot; the GPU pool keeps its engine (its device
+/// buffers, the contact rows compacted), which a pool of the same shape loads back exactly.
 struct PoolImage {
     struct Slot {
         int64_t configuration = -1;  ///< of the slot's job; -1: the slot was idle
