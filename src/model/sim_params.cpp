@@ -17,10 +17,10 @@ SimParams make_sim_params(const SceneDesc& s) {
     const MaterialDesc& w = s.wall;
     p.particle_particle = make_pair_material(a.young_modulus, a.poisson_ratio, a.young_modulus,
                                              a.poisson_ratio, a.restitution, a.friction,
-                                             s.clamp_tensile);
+                                             s.clamp_tensile, s.cap_spring_only);
     p.particle_wall = make_pair_material(a.young_modulus, a.poisson_ratio, w.young_modulus,
                                          w.poisson_ratio, w.restitution, w.friction,
-                                         s.clamp_tensile);
+                                         s.clamp_tensile, s.cap_spring_only);
     p.skin = s.neighbor_skin;
     p.max_radius = s.radius();
     p.exit_z = -s.exit_depth;

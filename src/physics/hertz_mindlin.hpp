@@ -60,7 +60,8 @@ HOPPER_HD inline ContactForce<T> hertz_mindlin(const PairMaterial& m, Scalar<T> 
         const T gamma_t = hertz_damping<T>(m, k.k_t, m_star);
         Vec3T<T> ft = (-k.k_t) * h - gamma_t * vt;
         const T cap = static_cast<T>(m.mu) * (out.normal > 0 ? out.normal : T(0));
-        coulomb_cap(ft, h, cap, k.k_t, gamma_t, vt);
+        if (m.cap_spring_only) coulomb_cap_spring(ft, h, cap, k.k_t);
+        else coulomb_cap(ft, h, cap, k.k_t, gamma_t, vt);
         *xi = vec_cast<Real>(h);
         out.tangential = ft;
     }

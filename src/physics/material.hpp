@@ -14,6 +14,7 @@ struct PairMaterial {
     Real beta_abs = 0;  ///< |beta| = |ln e| / sqrt(ln^2 e + pi^2) [-]
     Real mu = 0;        ///< Coulomb friction coefficient [-]
     bool clamp_tensile = false;  ///< clamp F_n >= 0 (physics.md 3.2); off reproduces e exactly
+    bool cap_spring_only = false;  ///< Coulomb cap on the spring only (4.2(a)); else the total (4.2(b))
 };
 
 /// 1/Y* = (1-nu1^2)/E1 + (1-nu2^2)/E2 (physics.md section 2). E2 = inf gives a rigid partner
@@ -37,13 +38,15 @@ HOPPER_HD inline Real damping_beta_abs(Real restitution) {
 
 /// Builds the pair table entry from two materials (E, nu) and the pair's e and mu.
 HOPPER_HD inline PairMaterial make_pair_material(Real e1, Real nu1, Real e2, Real nu2,
-                                                 Real restitution, Real mu, bool clamp) {
+                                                 Real restitution, Real mu, bool clamp,
+                                                 bool cap_spring_only = false) {
     PairMaterial m;
     m.y_star = effective_young(e1, nu1, e2, nu2);
     m.g_star = effective_shear(e1, nu1, e2, nu2);
     m.beta_abs = damping_beta_abs(restitution);
     m.mu = mu;
     m.clamp_tensile = clamp;
+    m.cap_spring_only = cap_spring_only;
     return m;
 }
 

@@ -35,4 +35,23 @@ HOPPER_HD inline void coulomb_cap(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Sca
     xi = (T(-1) / kt) * (ft + gamma_t * vt);
 }
 
+/// Coulomb cap on the spring part only (physics.md 4.2(a), the LIGGGHTS convention): while
+/// |k_t xi| <= cap the contact sticks and F_t keeps its dashpot (-k_t xi - gamma_t v_t, which
+/// may exceed the cap for a moment); beyond it the contact slides: xi is scaled back onto the
+/// cone and F_t = -k_t xi, exactly mu F_n against the accumulated slip, no dashpot.
+template <class T>
+HOPPER_HD inline void coulomb_cap_spring(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt) {
+    const Vec3T<T> spring = (-kt) * xi;
+    const T spring2 = norm2(spring);
+    if (spring2 <= cap * cap) return;
+    if (cap <= 0) {
+        ft = Vec3T<T>{};
+        xi = Vec3T<T>{};
+        return;
+    }
+    const T scale = cap / hd::sqrt(spring2);
+    xi = scale * xi;
+    ft = scale * spring;
+}
+
 }  // namespace hopper

@@ -52,6 +52,8 @@ struct SceneDesc {
     MaterialDesc particle;
     MaterialDesc wall;  ///< defaults to the particle material
     bool clamp_tensile = false;
+    /// Coulomb cap on the spring part only (physics.md 4.2(a)); false: on the total force (4.2(b))
+    bool cap_spring_only = false;
 
     // funnel
     Real funnel_diameter = 15e-3;   ///< D0

@@ -132,6 +132,11 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     walls.reject_unknown_keys();
     YamlSection contact = top.section("contact");
     s.clamp_tensile = contact.boolean("clamp_tensile", false);
+    const std::string cap = contact.text("friction_cap", "total");
+    if (cap != "total" && cap != "spring")
+        contact.fail("friction_cap", "'" + cap + "' is not a friction cap: use total (physics.md "
+                                     "4.2(b)) or spring (4.2(a))");
+    s.cap_spring_only = cap == "spring";
     contact.reject_unknown_keys();
 
     YamlSection funnel = top.section("funnel");

@@ -1,6 +1,8 @@
 // Scene loading: lengths with units, defaults, and every kind of bad input with file:line.
 #include <gtest/gtest.h>
 
+#include "model/sim_params.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -70,6 +72,15 @@ TEST(Scene, DecompositionMethodIsSlabsOrGraph) {
     const SceneDesc s = parse_scene(kBase + "decomposition:\n  method: graph\n  rebalance_every: 0\n", "<t>");
     EXPECT_TRUE(s.decomposition_graph);
     EXPECT_EQ(s.rebalance_every, 0);
+}
+
+TEST(Scene, FrictionCapIsTotalOrSpring) {
+    expect_error(kBase + "contact:\n  friction_cap: elastic\n", 10, "'elastic' is not a friction cap");
+    EXPECT_FALSE(parse_scene(kBase, "<t>").cap_spring_only) << "the total cap (physics.md 4.2(b)) by default";
+    const SceneDesc s = parse_scene(kBase + "contact:\n  friction_cap: spring\n", "<t>");
+    EXPECT_TRUE(s.cap_spring_only);
+    EXPECT_TRUE(make_sim_params(s).particle_particle.cap_spring_only);
+    EXPECT_TRUE(make_sim_params(s).particle_wall.cap_spring_only);
 }
 
 TEST(Scene, NegativeRadiusOrDiameter) {

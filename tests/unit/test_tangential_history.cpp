@@ -64,3 +64,26 @@ TEST(TangentialHistory, CapStoresOnlyTheElasticPart) {
     EXPECT_NEAR(rebuilt.x, ft.x, 1e-14);
     EXPECT_NEAR(rebuilt.y, ft.y, 1e-14);
 }
+
+// physics.md 4.2(a): the spring alone is checked against the cap
+TEST(TangentialHistory, SpringCapLetsAStickingDashpotExceedTheCapAndSlidesWithoutIt) {
+    const double kt = 100, gamma = 2, cap = 1;
+    const Vec3 vt{0.5, 0, 0};
+    // sticking: the spring (0.5) is under the cap, the dashpot (1.0) takes the total above it
+    Vec3 xi{0.005, 0, 0};
+    Vec3 ft = -kt * xi - gamma * vt;
+    const Vec3 before = ft;
+    coulomb_cap_spring(ft, xi, cap, kt);
+    EXPECT_EQ(ft.x, before.x) << "a sticking contact keeps its dashpot, over the cap or not";
+    EXPECT_GT(norm(ft), cap);
+    // sliding: the spring (3, 4) = 5 is over the cap: scaled onto it, no dashpot
+    xi = {-0.03, -0.04, 0};
+    ft = -kt * xi - gamma * vt;
+    coulomb_cap_spring(ft, xi, cap, kt);
+    EXPECT_NEAR(norm(ft), cap, 1e-15);
+    EXPECT_NEAR(ft.x, 0.6, 1e-15);
+    EXPECT_NEAR(ft.y, 0.8, 1e-15);
+    const Vec3 spring = -kt * xi;
+    EXPECT_NEAR(spring.x, ft.x, 1e-14) << "the stored spring is the sliding force";
+    EXPECT_NEAR(spring.y, ft.y, 1e-14);
+}

@@ -1,7 +1,7 @@
 // The particle-impact benchmarks of Chung & Ooi (2011, Granular Matter 13, 643-656) through
 // the whole engine (scene -> CPU backend -> velocity Verlet), with the parameters, expected
 // values and tolerances of validation.md section A (V-01 to V-07; V-08 needs spheres of two
-// sizes, which scenes cannot give yet). Three checks are DISABLED_ with the measured
+// sizes, which scenes cannot give yet). Five checks are DISABLED_ with the measured
 // discrepancy and its cause written beside them. Gravity is off; "rigid
 // plane" is the closed baffle with walls.young_modulus = inf.
 #include <gtest/gtest.h>
@@ -32,7 +32,8 @@ Real hertz_contact_time(Real m_star, Real r_star, Real y_star, Real v) {
 /// A scene of given spheres of radius R in a wide funnel, no gravity; the plane is the baffle
 /// at z = 0 (rigid when `rigid_wall`).
 SceneDesc impact_scene(const Material& m, Real R, Real e, Real mu, Real dt,
-                       const std::vector<Body>& bodies, bool clamp = false) {
+                       const std::vector<Body>& bodies, bool clamp = false,
+                       const char* friction_cap = "total") {
     std::string list;
     for (const Body& b : bodies)
         list += fmt::format("    - {{position: [{}, {}, {}], velocity: [{}, {}, {}], "
@@ -52,6 +53,7 @@ walls:
   restitution: {5}
 contact:
   clamp_tensile: {8}
+  friction_cap: {9}
 funnel:
   diameter: 40 d
   orifice_diameter: 6 d
@@ -62,7 +64,8 @@ pour:
   mode: given
   particles:
 {7})",
-                                   2 * R, m.rho, m.E, m.nu, mu, e, dt, list, clamp ? "true" : "false"));
+                                   2 * R, m.rho, m.E, m.nu, mu, e, dt, list, clamp ? "true" : "false",
+                                   friction_cap));
 }
 
 struct Impact {
@@ -195,11 +198,12 @@ namespace {
 /// A sphere of radius R hitting the plane with centre velocity (vt, 0, -vn) and spin about y;
 /// returns (vt', vn', omega_y') after the contact.
 Vec3 plane_impact(const Material& m, Real R, Real e, Real mu, Real vt, Real vn, Real wy,
-                  bool clamp = false, Real steps = 200) {
+                  bool clamp = false, Real steps = 200, const char* friction_cap = "total") {
     const Real mass = m.rho * 4.0 / 3 * M_PI * R * R * R;
     const Real y_star = m.E / (1 - m.nu * m.nu);
     const Real dt = hertz_contact_time(mass, R, y_star, vn) / steps;
-    const SceneDesc s = impact_scene(m, R, e, mu, dt, {{{0, 0, R * (1 + 1e-7)}, {vt, 0, -vn}, {0, wy, 0}}}, clamp);
+    const SceneDesc s = impact_scene(m, R, e, mu, dt, {{{0, 0, R * (1 + 1e-7)}, {vt, 0, -vn}, {0, wy, 0}}}, clamp,
+                                     friction_cap);
     const ParticleStore& p = run(s, false).after.particles;
     return {p.velocity[0].x, p.velocity[0].z, p.omega[0].y};
 }
@@ -288,8 +292,10 @@ TEST(ChungOoi, DISABLED_Test5CompliantBranchAsDigitized) {
 // xi = -(F_t + gamma_t v_t)/k_t, then points against the slip, and as k_t grows on loading the
 // spring pushes the wrong way for ~14 of 216 steps: the tangential impulse is 0.915 mu P at
 // X = 0.187 (beta = -0.823 against -0.807) and 0.848 mu P at X = 0.765. With e = 0.98 the
-// impulse is mu P exactly. Disabled until the law is decided (issue: accuracy and stability).
-TEST(ChungOoi, DISABLED_Test6ObliqueImpactVaryingSpin) {
+// impulse is mu P exactly. Disabled: neither cap of physics.md 4.2 meets it at e = 0.5 (the
+// decision and the measurements: docs/verification.md).
+namespace {
+void spin_impact_follows_the_rigid_body_law(const char* friction_cap) {
     const Material al_alloy{70e9, 0.33, 2700};
     const Real R = 0.1, vn = 0.2, e = 0.5, mu = 0.4;
     // The rigid-body law needs the normal impulse to be compressive throughout: with the
@@ -298,7 +304,7 @@ TEST(ChungOoi, DISABLED_Test6ObliqueImpactVaryingSpin) {
     // tangential impulse exceeds mu times the normal one.)
     auto beta_at = [&](Real X, Real* x_measured = nullptr) {
         const Real vst = 3.5 * mu * (1 + e) * vn / X;  // contact-point speed from the spin
-        const Vec3 a = plane_impact(al_alloy, R, e, mu, 0, vn, -vst / R, /*clamp=*/true);
+        const Vec3 a = plane_impact(al_alloy, R, e, mu, 0, vn, -vst / R, /*clamp=*/true, 200, friction_cap);
         if (x_measured) *x_measured = 3.5 * mu * (vn + a.y) / vst;
         return -(a.x - R * a.z) / vst;
     };
@@ -314,6 +320,39 @@ TEST(ChungOoi, DISABLED_Test6ObliqueImpactVaryingSpin) {
     for (const auto& c : compliant) {
         SCOPED_TRACE(fmt::format("X = {} (compliant)", c.X));
         EXPECT_NEAR(beta_at(c.X), c.beta, 0.03);
+    }
+}
+
+}  // namespace
+
+TEST(ChungOoi, DISABLED_Test6ObliqueImpactVaryingSpin) { spin_impact_follows_the_rigid_body_law("total"); }
+
+// V-06 with the cap on the spring part (physics.md 4.2(a), `contact.friction_cap: spring`):
+// not met either, the other way: the sticking dashpot exceeds the cap at onset and the
+// tangential impulse exceeds mu P (beta = -0.788 at X = 0.187 against -0.807; the compliant
+// branch at X = 5.77 gives -0.074 against -0.162).
+TEST(ChungOoi, DISABLED_Test6ObliqueImpactVaryingSpinSpringCap) { spin_impact_follows_the_rigid_body_law("spring"); }
+
+// What holds for both: in gross sliding the rigid-body beta = X - 1 lies between the two caps'
+// results, the total cap (4.2(b)) short of the friction impulse mu P and the spring cap (a)
+// over it, both by less than 20 % at this strong damping (e = 0.5; 17 % for the total cap at
+// X = 0.551).
+TEST(ChungOoi, Test6SlidingImpulseLiesBetweenTheTwoCaps) {
+    const Material al_alloy{70e9, 0.33, 2700};
+    const Real R = 0.1, vn = 0.2, e = 0.5, mu = 0.4;
+    for (const Real X : {0.187, 0.551}) {
+        SCOPED_TRACE(fmt::format("X = {}", X));
+        const Real vst = 3.5 * mu * (1 + e) * vn / X;
+        Real beta[2], rigid[2];
+        const char* caps[2] = {"total", "spring"};
+        for (int k = 0; k < 2; ++k) {
+            const Vec3 a = plane_impact(al_alloy, R, e, mu, 0, vn, -vst / R, true, 200, caps[k]);
+            beta[k] = -(a.x - R * a.z) / vst;
+            rigid[k] = 3.5 * mu * (vn + a.y) / vst - 1;  // X - 1 with the rebound's own e
+        }
+        EXPECT_LT(beta[0], rigid[0]) << "the total cap gives less than the rigid-body impulse";
+        EXPECT_GT(beta[1], rigid[1]) << "the spring cap gives more";
+        for (int k = 0; k < 2; ++k) EXPECT_LT(std::fabs(beta[k] - rigid[k]), 0.2 * std::fabs(rigid[k])) << caps[k];
     }
 }
 
@@ -340,7 +379,8 @@ TEST(ChungOoi, Test7SpinsMovingTogetherExchangeNothing) {
 }
 
 // V-07 (b): not met, for the reason given at V-06 (measured V_t' = 0.106 m/s against 0.12).
-TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBody) {
+namespace {
+void slipping_spheres_slide_as_a_rigid_body(const char* friction_cap) {
     const Material al_alloy{70e9, 0.33, 2700};
     const Real R = 0.1, e = 0.5, mu = 0.4, gap = 1e-8;
     const Real mass = al_alloy.rho * 4.0 / 3 * M_PI * R * R * R;
@@ -350,11 +390,20 @@ TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBody) {
         SCOPED_TRACE(fmt::format("(b) omega = {}", w));
         const SceneDesc s = impact_scene(al_alloy, R, e, mu, dt,
                                          {{{-R - gap, 0, 0.5}, {0.2, 0, 0}, {0, 0, w}},
-                                          {{R + gap, 0, 0.5}, {-0.2, 0, 0}, {0, 0, w}}});
+                                          {{R + gap, 0, 0.5}, {-0.2, 0, 0}, {0, 0, w}}},
+                                         false, friction_cap);
         const ParticleStore& p = run(s, true).after.particles;
         EXPECT_NEAR(std::fabs(p.velocity[0].y), 0.12, 0.0012);
         EXPECT_NEAR(std::fabs(p.velocity[1].y), 0.12, 0.0012);
         EXPECT_NEAR(p.omega[0].z, w - 3.0, 0.01 * (w - 3.0));
         EXPECT_NEAR(p.omega[1].z, w - 3.0, 0.01 * (w - 3.0));
     }
+}
+}  // namespace
+
+TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBody) { slipping_spheres_slide_as_a_rigid_body("total"); }
+
+// V-07 (b) with the cap on the spring part (physics.md 4.2(a)): not met (V_t' = 0.135 m/s)
+TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBodySpringCap) {
+    slipping_spheres_slide_as_a_rigid_body("spring");
 }
