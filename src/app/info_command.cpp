@@ -23,6 +23,11 @@ int info_command(const std::string& path) {
                s.funnel_diameter, s.funnel_diameter / s.diameter, s.orifice_diameter,
                s.orifice_diameter / s.diameter, s.cone_angle_deg, shape.cone_top_z);
     fmt::print("  features    {}\n", f.describe());
+    if (f.friction)
+        fmt::print("  contact     Coulomb cap mu max(F_n, 0) on {} (physics.md 4.2{}); tensile normal "
+                   "force {}\n",
+                   s.cap_spring_only ? "the spring only, no dashpot while sliding" : "the total tangential force",
+                   s.cap_spring_only ? "(a)" : "(b)", s.clamp_tensile ? "clamped to 0" : "allowed");
     if (s.time_step_rayleigh > 0)
         fmt::print("  time step   given as {:g} t_R of the material as written = {:.4e} s\n",
                    s.time_step_rayleigh, s.time_step_given);
