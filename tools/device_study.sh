@@ -11,7 +11,8 @@
 # in `carried/` (carry it with the call), else the committed bench/results/<study>.h5, is the
 # starting point, with the replicas in flight of its last call when they came back in pieces
 # (carried/<study>.h5.rank0.inflight.partNN; else they start again with the same seeds). Then
-# it prints the progress (and with REPORT=1 makes the figures).
+# it prints the progress (and with REPORT=1 makes the figures; with TESTS=1 it runs the CUDA
+# backend tests before the study).
 set -uo pipefail
 OUT=${OUT:-device-out}
 STUDY=${STUDY:?name the study file}
@@ -26,6 +27,11 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | 
 { [[ -f build-gpu/CMakeCache.txt ]] || cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF; cmake --build build-gpu -j 16 --target hopper; } \
     > /tmp/build.log 2>&1 || { tail -30 /tmp/build.log; cp /tmp/build.log "$OUT/"; exit 1; }
+# TESTS=1: the CUDA backend tests first (after a change to the engine or its saved image)
+if [[ -n "${TESTS:-}" ]]; then
+    cmake --build build-gpu -j 16 --target backend_tests > /tmp/build-tests.log 2>&1 &&
+        build-gpu/tests/backend_tests --gtest_filter='*/cuda' 2>&1 | tail -n 30 | tee -a "$log"
+fi
 inflight="$work/$name.h5.rank0.inflight.h5"
 if [[ ! -f "$work/$name.h5" ]]; then  # a fresh machine: start from the newest rows we have
     if [[ -f carried/"$name".h5 ]]; then
