@@ -22,7 +22,7 @@ SimParams make_sim_params(const SceneDesc& s) {
                                          w.poisson_ratio, w.restitution, w.friction,
                                          s.clamp_tensile, s.cap_spring_only);
     p.skin = s.neighbor_skin;
-    p.max_radius = s.radius();
+    p.max_radius = s.max_radius();
     p.exit_z = -s.exit_depth;
     p.removal_z = -s.removal_depth;
     p.observe_radius = s.clog_region * s.orifice_diameter;
@@ -36,9 +36,10 @@ SimParams make_sim_params(const SceneDesc& s) {
     p.capacity = s.count;
     p.grid_bottom = p.removal_z - s.diameter;
     p.grid_top = s.pour_height + 2 * s.diameter;
-    for (const GivenParticle& g : s.given) {
-        p.grid_bottom = std::min(p.grid_bottom, g.position.z - s.diameter);
-        p.grid_top = std::max(p.grid_top, g.position.z + 2 * s.diameter);
+    for (std::size_t k = 0; k < s.given.size(); ++k) {
+        const Real z = s.given[k].position.z, d = std::max(s.diameter, 2 * s.given_radius(k));
+        p.grid_bottom = std::min(p.grid_bottom, z - d);
+        p.grid_top = std::max(p.grid_top, z + 2 * d);
     }
     return p;
 }

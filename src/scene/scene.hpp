@@ -28,6 +28,8 @@ std::optional<Precision> precision_from_name(const std::string& name);
 /// One explicitly given particle (PourMode::Given).
 struct GivenParticle {
     Vec3 position, velocity, angular_velocity;
+    Real diameter = 0;  ///< its own size; 0: particles.diameter
+    Real density = 0;   ///< its own density; 0: particles.density
     int line = 0;  ///< scene-file line, for error messages
 };
 
@@ -101,6 +103,11 @@ struct SceneDesc {
     int64_t snapshot_every = 0;    ///< steps between snapshots; 0 = none
 
     Real radius() const { return diameter / 2; }
+    /// Radius and mass of given particle k (its own diameter and density, or the scene's).
+    Real given_radius(std::size_t k) const;
+    Real given_mass(std::size_t k) const;
+    /// The largest particle radius of the scene (neighbour cells, ghost layers).
+    Real max_radius() const;
     Real particle_mass() const;
     bool has_cone() const { return cone_angle_deg > 0; }
 };

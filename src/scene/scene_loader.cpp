@@ -17,6 +17,21 @@ Real SceneDesc::particle_mass() const {
     return density * (4.0 / 3.0) * M_PI * radius() * radius() * radius();
 }
 
+Real SceneDesc::given_radius(std::size_t k) const {
+    return given.at(k).diameter > 0 ? given[k].diameter / 2 : radius();
+}
+
+Real SceneDesc::given_mass(std::size_t k) const {
+    const Real r = given_radius(k), rho = given.at(k).density > 0 ? given[k].density : density;
+    return rho * (4.0 / 3.0) * M_PI * r * r * r;
+}
+
+Real SceneDesc::max_radius() const {
+    Real r = radius();
+    for (std::size_t k = 0; k < given.size(); ++k) r = std::max(r, given_radius(k));
+    return r;
+}
+
 const char* precision_name(Precision p) {
     switch (p) {
         case Precision::Mixed: return "mixed";
@@ -75,15 +90,21 @@ void read_given_particles(YamlSection& pour, SceneDesc& s) {
         p.position = {c[0], c[1], c[2]};
         p.velocity = item.vector3("velocity", {});
         p.angular_velocity = item.vector3("angular_velocity", {});
+        // spheres of other sizes (Chung & Ooi test 8): the same material, their own size
+        p.diameter = item.length("diameter", 0);
+        p.density = item.number("density", 0);
+        if (item.has("diameter"))
+            require(p.diameter > 0, item, "diameter", "must be positive (in metres, or in d)");
+        if (item.has("density")) require(p.density > 0, item, "density", "must be positive (kg/m^3)");
         item.reject_unknown_keys();
         s.given.push_back(p);
     }
 }
 
 void check_given_particles(const SceneDesc& s, const FunnelShape& shape) {
-    const Real r = s.radius();
     for (std::size_t i = 0; i < s.given.size(); ++i) {
         const GivenParticle& p = s.given[i];
+        const Real r = s.given_radius(i);
         if (!shape.contains(p.position, r))
             throw SceneError(s.path, p.line,
                              fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m is not inside "
@@ -91,12 +112,13 @@ void check_given_particles(const SceneDesc& s, const FunnelShape& shape) {
                                          i, p.position.x, p.position.y, p.position.z));
         for (std::size_t j = 0; j < i; ++j) {
             const Real dist = norm(p.position - s.given[j].position);
-            if (dist < 2 * r)
+            const Real contact = r + s.given_radius(j);
+            if (dist < contact)
                 throw SceneError(
                     s.path, p.line,
                     fmt::format("particle {} overlaps particle {} (line {}): centres {:.3e} m "
-                                "apart, less than a diameter {:.3e} m; move one of them",
-                                i, j, s.given[j].line, dist, 2 * r));
+                                "apart, less than the sum of their radii {:.3e} m; move one of them",
+                                i, j, s.given[j].line, dist, contact));
         }
     }
 }

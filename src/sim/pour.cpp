@@ -24,8 +24,9 @@ Vec3 Pourer::random_velocity(int64_t pid) const {
     return {s * (2 * u.u[0] - 1), s * (2 * u.u[1] - 1), -m_scene.pour_speed + s * (2 * u.u[2] - 1)};
 }
 
-void Pourer::append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w) {
-    store.append(m_inserted, x, v, w, m_scene.radius(), m_mass, {0, 0, -m_scene.gravity});
+void Pourer::append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w, Real radius, Real mass) {
+    store.append(m_inserted, x, v, w, radius > 0 ? radius : m_scene.radius(), mass > 0 ? mass : m_mass,
+                 {0, 0, -m_scene.gravity});
     ++m_inserted;
 }
 
@@ -133,7 +134,10 @@ int64_t Pourer::insert_lattice(ParticleStore& store) {
 
 int64_t Pourer::insert_given(ParticleStore& store) {
     const int64_t first = m_inserted;
-    for (const GivenParticle& p : m_scene.given) append(store, p.position, p.velocity, p.angular_velocity);
+    for (std::size_t k = 0; k < m_scene.given.size(); ++k) {
+        const GivenParticle& p = m_scene.given[k];
+        append(store, p.position, p.velocity, p.angular_velocity, m_scene.given_radius(k), m_scene.given_mass(k));
+    }
     return m_inserted - first;
 }
 

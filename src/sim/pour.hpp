@@ -52,7 +52,8 @@ private:
     int64_t insert_layer(ParticleStore& store);
     int64_t insert_lattice(ParticleStore& store);
     int64_t insert_given(ParticleStore& store);
-    void append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w);
+    /// radius, mass <= 0: the scene's particle
+    void append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w, Real radius = 0, Real mass = 0);
 
     const SceneDesc& m_scene;
     FunnelShape m_shape;

@@ -114,6 +114,23 @@ TEST(Scene, OverlappingGivenParticles) {
     expect_error(replace(same, "  count: 300\n", ""), 10, "overlaps particle 0");
 }
 
+TEST(Scene, GivenParticlesOfTheirOwnSize) {
+    const std::string given = replace(replace(kBase, "pour:\n  height: 25 d\n",
+                                              "pour:\n  mode: given\n  particles:\n"
+                                              "    - {position: [0, 0, 5 d]}\n"
+                                              "    - {position: [2.2 d, 0, 5 d], diameter: 3 d, density: 5000}\n"),
+                                      "  count: 300\n", "");
+    const SceneDesc s = parse_scene(given, "<t>");
+    EXPECT_DOUBLE_EQ(s.given_radius(0), s.radius());
+    EXPECT_DOUBLE_EQ(s.given_radius(1), 1.5 * s.diameter);
+    EXPECT_NEAR(s.given_mass(1), 27 * 2 * s.particle_mass(), 1e-12 * s.given_mass(1));
+    EXPECT_DOUBLE_EQ(s.max_radius(), 1.5 * s.diameter);
+    EXPECT_DOUBLE_EQ(make_sim_params(s).max_radius, 1.5 * s.diameter) << "the neighbour cells fit it";
+    // centres 1.9 d apart: clear for two unit spheres, an overlap with the big one (2 d)
+    expect_error(replace(given, "[2.2 d, 0, 5 d]", "[1.9 d, 0, 5 d]"), 10, "less than the sum of their radii");
+    expect_error(replace(given, ", diameter: 3 d", ", diameter: -3 d"), 10, "diameter: must be positive");
+}
+
 TEST(Scene, GivenParticleOutsideTheFunnel) {
     const std::string given = replace(kBase, "pour:\n  height: 25 d\n",
                                       "pour:\n  mode: given\n  particles:\n"

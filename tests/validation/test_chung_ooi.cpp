@@ -1,8 +1,7 @@
 // The particle-impact benchmarks of Chung & Ooi (2011, Granular Matter 13, 643-656) through
 // the whole engine (scene -> CPU backend -> velocity Verlet), with the parameters, expected
-// values and tolerances of validation.md section A (V-01 to V-07; V-08 needs spheres of two
-// sizes, which scenes cannot give yet). Five checks are DISABLED_ with the measured
-// discrepancy and its cause written beside them. Gravity is off; "rigid
+// values and tolerances of validation.md section A (V-01 to V-08). Five checks are DISABLED_
+// with the measured discrepancy and its cause written beside them. Gravity is off; "rigid
 // plane" is the closed baffle with walls.young_modulus = inf.
 #include <gtest/gtest.h>
 #include <fmt/format.h>
@@ -22,6 +21,7 @@ struct Material {
 
 struct Body {
     Vec3 x, v, w;
+    Real diameter = 0, density = 0;  ///< 0: the scene's particle
 };
 
 /// Hertz contact time 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (validation.md, head of the file).
@@ -37,8 +37,9 @@ SceneDesc impact_scene(const Material& m, Real R, Real e, Real mu, Real dt,
     std::string list;
     for (const Body& b : bodies)
         list += fmt::format("    - {{position: [{}, {}, {}], velocity: [{}, {}, {}], "
-                            "angular_velocity: [{}, {}, {}]}}\n",
-                            b.x.x, b.x.y, b.x.z, b.v.x, b.v.y, b.v.z, b.w.x, b.w.y, b.w.z);
+                            "angular_velocity: [{}, {}, {}]{}}}\n",
+                            b.x.x, b.x.y, b.x.z, b.v.x, b.v.y, b.v.z, b.w.x, b.w.y, b.w.z,
+                            b.diameter > 0 ? fmt::format(", diameter: {}, density: {}", b.diameter, b.density) : "");
     return test::scene(fmt::format(R"(particles:
   diameter: {0}
   density: {1}
@@ -406,4 +407,38 @@ TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBody) { slipping_sphere
 // V-07 (b) with the cap on the spring part (physics.md 4.2(a)): not met (V_t' = 0.135 m/s)
 TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBodySpringCap) {
     slipping_spheres_slide_as_a_rigid_body("spring");
+}
+
+// V-08: as V-06, but the target is a second free sphere, 5 R and 1000 times denser (the
+// PySPH emulation validation.md names): beta = X - 1 in gross sliding whatever the size and
+// mass ratio. The contact of two sizes (R*, m*, the lever arms R - dn/2 of each) must give
+// what the plane gives: the same bracket of the two caps around the rigid-body law, and a
+// result that tends to Test 6's (measured: within 5e-4 of it; asserted within 0.002).
+TEST(ChungOoi, Test8SpheresOfTwoSizesTendToTheSpinImpactOnAPlane) {
+    const Material al_alloy{70e9, 0.33, 2700};
+    const Real R = 0.1, R2 = 5 * R, vn = 0.2, e = 0.5, mu = 0.4, gap = 1e-7;
+    const Real mass = al_alloy.rho * 4.0 / 3 * M_PI * R * R * R;
+    const Real y_star = al_alloy.E / (2 * (1 - al_alloy.nu * al_alloy.nu));
+    const Real dt = hertz_contact_time(mass, R * R2 / (R + R2), y_star, vn) / 200;
+    for (const Real X : {0.187, 0.551}) {
+        const Real vst = 3.5 * mu * (1 + e) * vn / X;
+        for (const char* cap : {"total", "spring"}) {
+            SCOPED_TRACE(fmt::format("X = {}, friction_cap {}", X, cap));
+            const Body big{{0, 0, 1.0}, {}, {}, 2 * R2, 1000 * al_alloy.rho};
+            const Body small{{0, 0, 1.0 + R2 + R + gap}, {0, 0, -vn}, {0, -vst / R, 0}};
+            const SceneDesc s = impact_scene(al_alloy, R, e, mu, dt, {small, big}, true, cap);
+            const ParticleStore& p = run(s, true).after.particles;
+            // relative velocity of the contact points (small sphere's at -R z, big one's at +R2 z)
+            const Real slip = (p.velocity[0].x - R * p.omega[0].y) - (p.velocity[1].x + R2 * p.omega[1].y);
+            const Real beta = -slip / vst;
+            const Real rebound_n = p.velocity[0].z - p.velocity[1].z;  // > 0 after the impact
+            const Real rigid = 3.5 * mu * (vn + rebound_n) / vst - 1;
+            const Vec3 plane = plane_impact(al_alloy, R, e, mu, 0, vn, -vst / R, true, 200, cap);
+            const Real beta_plane = -(plane.x - R * plane.z) / vst;
+            if (std::string(cap) == "total") EXPECT_LT(beta, rigid);
+            else EXPECT_GT(beta, rigid);
+            EXPECT_LT(std::fabs(beta - rigid), 0.2 * std::fabs(rigid));
+            EXPECT_NEAR(beta, beta_plane, 0.002) << "rigid-body value " << rigid;
+        }
+    }
 }
