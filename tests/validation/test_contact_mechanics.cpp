@@ -169,3 +169,33 @@ TEST(ContactMechanics, SlidingTurnsIntoRollingOnAPlane) {
     EXPECT_NEAR(s.velocity[0].x, 5.0 / 7.0 * v0, 0.01 * 0.3571);
     EXPECT_NEAR(s.omega[0].y * kR, s.velocity[0].x, 1e-5);
 }
+
+// The cylinder wall's friction on a sphere that hits it moving down: the tangential impulse
+// points up (it slows the downward slip) and spins the sphere so that its contact point rolls
+// down the wall; in gross sliding the impulse is mu times the normal one (rigid-body law).
+TEST(ContactMechanics, CylinderWallFrictionOpposesTheSlip) {
+    const Real vr = 0.5, vz = -2.0, mu = 0.2;
+    const SceneDesc s = test::scene(test::study_particles_yaml(0.8) + R"(funnel:
+  diameter: 15 d
+  orifice_diameter: 3 d
+gravity: 0
+time_step: 5.0e-8
+stages: [pour]
+pour:
+  mode: given
+  particles:
+    - {position: [6.99 d, 0, 20 d], velocity: [0.5, 0, -2.0]}
+)");
+    test::Engine e(s);
+    e.advance(20000);  // 1 ms: in, bounced and away from the wall
+    const ParticleStore& p = e.state().particles;
+    ASSERT_LT(p.velocity[0].x, 0) << "no rebound";
+    const Real jn = vr - p.velocity[0].x;  // normal impulse per mass (inward)
+    const Real jt = p.velocity[0].z - vz;  // tangential impulse per mass, up > 0
+    EXPECT_GT(jt, 0) << "the wall's friction pushed the sliding sphere down";
+    EXPECT_NEAR(jt / jn, mu, 0.01 * mu) << "gross sliding: J_t = mu J_n";
+    // torque -c n x F_t with n = -x (wall to sphere), F_t up: omega_y = 5 J_t / (2 R) < 0 ...
+    // the contact point (at +R x) then moves down, with the slip
+    const Real R = s.radius();
+    EXPECT_NEAR(p.omega[0].y, -2.5 * jt / R, 0.02 * 2.5 * jt / R);
+}
