@@ -13,17 +13,18 @@
 
 namespace hopper {
 
-Real SceneDesc::particle_mass() const {
-    return density * (4.0 / 3.0) * M_PI * radius() * radius() * radius();
-}
+namespace {
+Real sphere_mass(Real density, Real r) { return density * (4.0 / 3.0) * M_PI * r * r * r; }
+}  // namespace
+
+Real SceneDesc::particle_mass() const { return sphere_mass(density, radius()); }
 
 Real SceneDesc::given_radius(std::size_t k) const {
     return given.at(k).diameter > 0 ? given[k].diameter / 2 : radius();
 }
 
 Real SceneDesc::given_mass(std::size_t k) const {
-    const Real r = given_radius(k), rho = given.at(k).density > 0 ? given[k].density : density;
-    return rho * (4.0 / 3.0) * M_PI * r * r * r;
+    return sphere_mass(given.at(k).density > 0 ? given[k].density : density, given_radius(k));
 }
 
 Real SceneDesc::max_radius() const {

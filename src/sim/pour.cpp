@@ -25,8 +25,7 @@ Vec3 Pourer::random_velocity(int64_t pid) const {
 }
 
 void Pourer::append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w, Real radius, Real mass) {
-    store.append(m_inserted, x, v, w, radius > 0 ? radius : m_scene.radius(), mass > 0 ? mass : m_mass,
-                 {0, 0, -m_scene.gravity});
+    store.append(m_inserted, x, v, w, radius, mass, {0, 0, -m_scene.gravity});
     ++m_inserted;
 }
 
@@ -100,7 +99,7 @@ int64_t Pourer::insert_layer(ParticleStore& store) {
         }
         if (!found) break;  // layer full: this particle leads the next layer
         placed.push_back(x);
-        append(store, x, random_velocity(m_inserted), {});
+        append(store, x, random_velocity(m_inserted), {}, m_scene.radius(), m_mass);
     }
     return m_inserted - first;
 }
@@ -126,7 +125,7 @@ int64_t Pourer::insert_lattice(ParticleStore& store) {
                                            jitter * (2 * u.u[2] - 1)};
                 Vec3 v = random_velocity(m_inserted);
                 v.z += m_scene.pour_speed;  // a lattice starts in place: random part only
-                append(store, x, v, {});
+                append(store, x, v, {}, m_scene.radius(), m_mass);
             }
     }
     return m_inserted - first;

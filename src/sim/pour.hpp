@@ -52,8 +52,7 @@ private:
     int64_t insert_layer(ParticleStore& store);
     int64_t insert_lattice(ParticleStore& store);
     int64_t insert_given(ParticleStore& store);
-    /// radius, mass <= 0: the scene's particle
-    void append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w, Real radius = 0, Real mass = 0);
+    void append(ParticleStore& store, Vec3 x, Vec3 v, Vec3 w, Real radius, Real mass);
 
     const SceneDesc& m_scene;
     FunnelShape m_shape;
