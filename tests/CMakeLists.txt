@@ -48,7 +48,8 @@ if(DEM_SKIP_GPU_TESTS)
   target_compile_definitions(backend_tests PRIVATE HOPPER_SKIP_GPU_TESTS)
 endif()
 hopper_test(slow_tests LABEL slow SOURCES
-  slow/test_static_pile.cpp)
+  slow/test_static_pile.cpp
+  slow/test_janssen.cpp)
 hopper_test(e2e_tests LABEL e2e SOURCES
   e2e/test_hopper_run.cpp
   e2e/test_cli.cpp)

@@ -22,6 +22,9 @@ int info_command(const std::string& path) {
                "cone height {:.4g} m\n",
                s.funnel_diameter, s.funnel_diameter / s.diameter, s.orifice_diameter,
                s.orifice_diameter / s.diameter, s.cone_angle_deg, shape.cone_top_z);
+    if (s.cylinder_wall_speed != 0)
+        fmt::print("  wall motion the cylinder's surface slides {} at {:.4g} m/s\n",
+                   s.cylinder_wall_speed > 0 ? "up" : "down", std::abs(s.cylinder_wall_speed));
     fmt::print("  features    {}\n", f.describe());
     if (f.friction)
         fmt::print("  contact     Coulomb cap mu max(F_n, 0) on {} (physics.md 4.2{}); tensile normal "

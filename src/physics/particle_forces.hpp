@@ -167,9 +167,11 @@ HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeom
     const Vec3T<S> wi = kF ? vec_cast<S>(p.omega[i]) : Vec3T<S>{};
     const S ri = S(p.radius[i]), mi = S(p.mass[i]);
     const PairMaterial& pw = prm.particle_wall;
-    if (s == kTermCylinder)
-        return wall_contribution<kF, S, F>(pw, cylinder_contact(g, xi, ri), ri, mi, vi, wi,
+    if (s == kTermCylinder) {  // velocity relative to the wall's (axially sliding) surface
+        const Vec3T<S> v_rel = vi - Vec3T<S>{0, 0, S(g.cylinder_wall_speed)};  // exact when 0
+        return wall_contribution<kF, S, F>(pw, cylinder_contact(g, xi, ri), ri, mi, v_rel, wi,
                                            wall.slot(kWallCylinder), prm.dt);
+    }
     if (s == kTermBottom) {
         WallContactT<S> bottom = FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri);
         if (!bottom.touching) bottom = rim_contact(g, xi, ri);

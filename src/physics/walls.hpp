@@ -10,7 +10,10 @@ namespace hopper {
 /// origin. The cone (angle theta from the horizontal; theta = 0 is the flat bottom) runs from
 /// the orifice rim (radius r_o, z = 0) up to the cylinder (radius r_c) at z = cone_top_z
 /// = (r_c - r_o) tan(theta). The cylinder spans z >= cone_top_z. The baffle is the plane
-/// z = baffle_z closing the orifice while it is in place.
+/// z = baffle_z closing the orifice while it is in place. The cylinder's surface may slide
+/// upward along the axis at cylinder_wall_speed (0 for the study): seen from the wall this is a
+/// base lowered at that speed, which mobilises the wall friction of a resting pile (validation
+/// V-18, Janssen); the wall's shape does not change.
 struct FunnelGeometry {
     Real orifice_radius = 0;   ///< r_o = D/2 [m]
     Real cylinder_radius = 0;  ///< r_c = D0/2 [m]
@@ -19,6 +22,7 @@ struct FunnelGeometry {
     Real cone_length = 0;      ///< length of the cone's generatrix, (r_c - r_o)/cos(theta) [m]
     Real cone_top_z = 0;       ///< height of the cone-cylinder junction [m]
     Real baffle_z = 0;         ///< height of the baffle plane [m]
+    Real cylinder_wall_speed = 0;  ///< upward speed of the cylinder's surface [m/s]
 };
 
 /// Tangential-history slots of a particle's wall contacts. The bottom face (flat or cone) and

@@ -61,6 +61,7 @@ struct SceneDesc {
     Real funnel_diameter = 15e-3;   ///< D0
     Real orifice_diameter = 3e-3;   ///< D
     Real cone_angle_deg = 0;        ///< theta from the horizontal; 0 = flat bottom
+    Real cylinder_wall_speed = 0;   ///< upward sliding speed of the cylinder's surface [m/s]
 
     Real gravity = 9.81;  ///< along -z [m/s^2]
     Real time_step = 5e-7;           ///< used [s]: as given (or t_R fraction), x scale^(-2/5)

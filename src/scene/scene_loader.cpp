@@ -167,6 +167,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.funnel_diameter = funnel.length("diameter", 15 * s.diameter);
     s.orifice_diameter = funnel.length("orifice_diameter", 3 * s.diameter);
     s.cone_angle_deg = funnel.number("cone_angle", 0);
+    s.cylinder_wall_speed = funnel.number("cylinder_wall_speed", 0);
     funnel.reject_unknown_keys();
     require(s.funnel_diameter > 0, funnel, "diameter", "must be positive");
     require(s.orifice_diameter > 0, funnel, "orifice_diameter", "must be positive");
@@ -182,6 +183,9 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
             "the funnel must be wider than two particle diameters");
     require(s.cone_angle_deg >= 0 && s.cone_angle_deg < 90, funnel, "cone_angle",
             "must lie in [0, 90) degrees from the horizontal (0 = flat bottom)");
+    require(std::abs(s.cylinder_wall_speed) <= 1, funnel, "cylinder_wall_speed",
+            "must be at most 1 m/s in size: the sliding wall mobilises a pile's wall friction "
+            "slowly (a Janssen test uses ~1 mm/s)");
 
     s.gravity = top.number("gravity", s.gravity);
     require(s.gravity >= 0, top, "gravity", "must be >= 0 (it acts along -z)");

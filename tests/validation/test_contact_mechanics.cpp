@@ -199,3 +199,35 @@ pour:
     const Real R = s.radius();
     EXPECT_NEAR(p.omega[0].y, -2.5 * jt / R, 0.02 * 2.5 * jt / R);
 }
+
+// A cylinder wall whose surface slides up at u acts on a sphere as a still wall on the same
+// sphere moving u slower (Galilean invariance of the contact law): the same bounce, the same
+// impulse and spin, the vertical velocity shifted by u. This is what the Janssen check relies on.
+TEST(ContactMechanics, SlidingCylinderWallActsAsTheStillWallInTheWallsFrame) {
+    const Real u = 0.5;
+    auto bounce = [](Real vz, Real wall_speed) {
+        const SceneDesc s = test::scene(test::study_particles_yaml(0.8) + fmt::format(R"(funnel:
+  diameter: 15 d
+  orifice_diameter: 3 d
+  cylinder_wall_speed: {}
+gravity: 0
+time_step: 5.0e-8
+stages: [pour]
+pour:
+  mode: given
+  particles:
+    - {{position: [6.99 d, 0, 20 d], velocity: [0.5, 0, {}]}}
+)", wall_speed, vz));
+        test::Engine e(s);
+        e.advance(20000);
+        const ParticleStore& p = e.state().particles;
+        return std::pair{p.velocity[0], p.omega[0]};
+    };
+    const auto [v_still, w_still] = bounce(-u, 0);
+    const auto [v_slide, w_slide] = bounce(0, u);
+    ASSERT_LT(v_still.x, 0) << "no rebound";
+    EXPECT_GT(v_still.z + u, 0.01) << "the still wall gave no friction impulse";
+    EXPECT_NEAR(v_slide.x, v_still.x, 1e-12);
+    EXPECT_NEAR(v_slide.z, v_still.z + u, 1e-12);
+    EXPECT_NEAR(w_slide.y, w_still.y, 1e-9 * std::abs(w_still.y));
+}
