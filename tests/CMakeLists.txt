@@ -73,6 +73,11 @@ if(DEBIAN_PYTHON3)
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_invariance.py
                    ${PROJECT_SOURCE_DIR}/tools/invariance ${CMAKE_CURRENT_BINARY_DIR}/tools_invariance)
   set_tests_properties(tools_invariance_tells_same_from_shifted PROPERTIES LABELS tools)
+  # tools/repose recovers the angle of synthetic craters
+  add_test(NAME tools_repose_recovers_crater_angles
+           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_repose.py
+                   ${PROJECT_SOURCE_DIR}/tools/repose ${CMAKE_CURRENT_BINARY_DIR}/tools_repose)
+  set_tests_properties(tools_repose_recovers_crater_angles PROPERTIES LABELS tools)
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py
