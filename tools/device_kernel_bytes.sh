@@ -16,7 +16,7 @@ bench=(build-gpu/hopper bench --backend cuda --scene input/flat_D3.yaml --pile /
        --warmup "$W" --steps "$S" --replicas "$R")
 "${bench[@]}" > /dev/null 2>&1  # pours the pile once (cached), outside the profile
 skip=$((8 * (W + S) + 20))
-timeout 240 ncu --kernel-name regex:'forces|kick_drift' --launch-skip "$skip" --launch-count 4 \
+timeout 150 ncu --kernel-name regex:'forces|kick_drift' --launch-skip "$skip" --launch-count 4 \
     --metrics gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum,lts__t_sector_hit_rate.pct,l1tex__t_sector_hit_rate.pct,launch__grid_size,launch__block_size \
     "${bench[@]}" > "$OUT/kernel_bytes.txt" 2>&1
 echo "ncu rc=$? (R = $R replicas of $(grep -m1 -o '[0-9]* particles' "$OUT/kernel_bytes.txt" || echo '5000 particles'))" \
