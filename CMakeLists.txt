@@ -110,6 +110,7 @@ add_library(hopper_core STATIC
   src/sim/progress.cpp
   src/io/hdf5_handle.cpp
   src/io/results_file.cpp
+  src/io/discharge_curve.cpp
   src/io/snapshot_writer.cpp
   src/io/checkpoint.cpp
   src/io/pool_image_file.cpp

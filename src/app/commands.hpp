@@ -16,6 +16,7 @@ struct RunOptions {
     int replicas = 1;              ///< replicas first .. first+replicas-1 of the scene's seed
     int first_replica = 0;
     int pool_size = 0;             ///< replicas advanced at once (0: all of them, at most 1024)
+    bool stage_snapshots = false;  ///< also a snapshot at each stage's end and of the final state
 };
 int run_command(const RunOptions& options);
 

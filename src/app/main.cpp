@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--restart", run.restart, "continue from this checkpoint")
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--quiet,-q", run.quiet, "no progress line");
+    run_cmd->add_flag("--stage-snapshots", run.stage_snapshots,
+                      "also write a snapshot when each stage ends (the poured pile, the settled pile at "
+                      "the opening) and of the final state");
     run_cmd->add_flag("--overwrite", run.overwrite, "replace the results file if it exists");
     run_cmd->add_option("--backend,-b", run.backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
     run_cmd->add_option("--replicas,-r", run.replicas,

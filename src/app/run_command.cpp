@@ -9,6 +9,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
+#include "io/discharge_curve.hpp"
 #include "io/results_file.hpp"
 #include "io/snapshot_writer.hpp"
 #include "model/precision_check.hpp"
@@ -26,6 +27,33 @@ void set_threads(int threads) {
 }
 
 namespace {
+
+/// --stage-snapshots: whether a check (or the end of the run) is due a snapshot besides the
+/// periodic ones: when the stage has just changed (the poured pile, the settled pile at the
+/// opening) and for the final state, each step written once.
+class StageSnapshots {
+public:
+    StageSnapshots(bool on, int64_t every) : m_on(on), m_every(every) {}
+    bool due_at_check(const StageState& s) {
+        const int64_t step = s.counters.step;
+        if (m_every > 0 && step % m_every == 0) m_written = step;  // the periodic one came first
+        const bool changed = s.stage != m_stage;
+        m_stage = s.stage;
+        return m_on && changed && take(step);
+    }
+    bool due_at_end(const StageState& s) { return m_on && take(s.counters.step); }
+
+private:
+    bool take(int64_t step) {
+        if (step == m_written) return false;
+        m_written = step;
+        return true;
+    }
+    bool m_on;
+    int64_t m_every;
+    Stage m_stage = Stage::Pour;
+    int64_t m_written = -1;
+};
 
 void print_row(const ReplicaResult& r) {
     if (r.reason == EndReason::Clogged)
@@ -122,6 +150,8 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         snapshots = std::make_unique<SnapshotWriter>(*results);
     }
     ProgressLine progress(scene, !o.quiet && writer);
+    DischargeCurve curve;
+    StageSnapshots stage_snapshots(o.stage_snapshots, scene.snapshot_every);
     RunHooks hooks;
     // snapshots and checkpoints hold the whole scene in id order, gathered to rank 0: the
     // files do not depend on the rank count
@@ -145,6 +175,8 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         total.kinetic_energy = comm.sum(local.kinetic_energy);
         total.max_speed = comm.max(local.max_speed);
         if (writer) progress.update(s, total);
+        curve.record(s, scene.time_step);
+        if (stage_snapshots.due_at_check(s)) hooks.on_snapshot(s, replica.backend());
     };
     ReplicaResult r;
     try {
@@ -152,13 +184,17 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     } catch (const UnstableRun&) {
         progress.finish();
         hooks.on_snapshot(replica.stage(), replica.backend());  // every rank stops at the same step
-        if (writer)
+        if (writer) {
+            curve.write(results->handle());
             fmt::print(stderr, "the failing state is snapshot {} in {}\n", replica.stage().counters.step, out);
+        }
         throw;
     }
     progress.finish();
+    if (stage_snapshots.due_at_end(replica.stage())) hooks.on_snapshot(replica.stage(), replica.backend());
     if (writer) {
         results->append(r);
+        curve.write(results->handle());
         print_row(r);
         fmt::print("{} steps in {:.1f} s wall on {} ranks ({}); results in {}\n", r.steps,
                    r.wall_seconds, comm.size(),
@@ -214,8 +250,14 @@ int run_command(const RunOptions& o) {
     SnapshotWriter snapshots(results);
     ProgressLine progress(scene, !o.quiet);
 
+    DischargeCurve curve;
+    StageSnapshots stage_snapshots(o.stage_snapshots, scene.snapshot_every);
     RunHooks hooks;
-    hooks.on_check = [&](const StageState& s, const Observation& obs) { progress.update(s, obs); };
+    hooks.on_check = [&](const StageState& s, const Observation& obs) {
+        progress.update(s, obs);
+        curve.record(s, scene.time_step);
+        if (stage_snapshots.due_at_check(s)) hooks.on_snapshot(s, replica.backend());
+    };
     hooks.on_snapshot = [&](const StageState& s, const Backend& b) {
         SimState state;
         b.store(state);
@@ -234,11 +276,14 @@ int run_command(const RunOptions& o) {
         // keep the evidence: the state at the moment of failure as a snapshot
         progress.finish();
         hooks.on_snapshot(replica.stage(), replica.backend());
+        curve.write(results.handle());
         fmt::print(stderr, "the failing state is snapshot {} in {}\n", replica.stage().counters.step, out);
         throw;
     }
     progress.finish();
+    if (stage_snapshots.due_at_end(replica.stage())) hooks.on_snapshot(replica.stage(), replica.backend());
     results.append(r);
+    curve.write(results.handle());
 
     if (r.reason == EndReason::Clogged)
         fmt::print("avalanche size s = {} (clogged {:.4f} s after opening)\n", r.avalanche_size,
