@@ -78,6 +78,11 @@ if(DEBIAN_PYTHON3)
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_repose.py
                    ${PROJECT_SOURCE_DIR}/tools/repose ${CMAKE_CURRENT_BINARY_DIR}/tools_repose)
   set_tests_properties(tools_repose_recovers_crater_angles PROPERTIES LABELS tools)
+  # tools/beverloo recovers phi, C, k and the exponent of synthetic discharges
+  add_test(NAME tools_beverloo_recovers_known_law
+           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_beverloo.py
+                   ${PROJECT_SOURCE_DIR}/tools/beverloo ${CMAKE_CURRENT_BINARY_DIR}/tools_beverloo)
+  set_tests_properties(tools_beverloo_recovers_known_law PROPERTIES LABELS tools)
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py
