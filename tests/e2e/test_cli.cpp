@@ -1,10 +1,12 @@
 // The hopper command line as a user meets it: help, info, bad scenes with their exit code and
 // file:line message, a run that writes results, snapshots with XDMF, and a CLI restart.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/hdf5_handle.hpp"
 #include "io/results_file.hpp"
 
 using namespace hopper;
@@ -60,6 +63,29 @@ std::string read_text(const fs::path& p) {
 }
 
 const std::string kTiny = HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml";
+
+// --stage-snapshots: the poured pile, the settled pile at the opening and the final state,
+// each at its stage's step; the discharge curve counts up to the avalanche from t = 0.
+void expect_stage_snapshots_and_curve(const fs::path& out, const ReplicaResult& r) {
+    const Real dt = 2e-6;  // the tiny hopper's time step
+    const H5Handle f = h5_open_file(out.string(), false);
+    const H5Handle snaps = h5_open_or_create_group(f, "snapshots");
+    for (const int64_t step : {int64_t(std::llround(r.pour_time / dt)),
+                               int64_t(std::llround((r.pour_time + r.settle_time) / dt)), r.steps})
+        EXPECT_TRUE(h5_exists(snaps, fmt::format("{:012d}", step))) << "no snapshot at step " << step;
+    const H5Handle curve = h5_open_or_create_group(f, "discharge");
+    const std::vector<double> t = h5_read_doubles(curve, "time");
+    const std::vector<int64_t> exits = h5_read_ints(curve, "exits");
+    ASSERT_EQ(t.size(), exits.size());
+    ASSERT_GT(t.size(), 2u);
+    EXPECT_EQ(t.front(), 0);
+    EXPECT_NEAR(t.back(), r.discharge_time, 2 * dt * 100);
+    EXPECT_EQ(exits.back(), r.avalanche_size);
+    for (std::size_t k = 1; k < t.size(); ++k) {
+        EXPECT_GT(t[k], t[k - 1]);
+        EXPECT_GE(exits[k], exits[k - 1]);
+    }
+}
 
 }  // namespace
 
@@ -121,17 +147,18 @@ TEST(Cli, BadScenesExitWithCodeAndFileLine) {
     EXPECT_NE(missing.text.find("cannot open the scene file"), std::string::npos);
 }
 
-TEST(Cli, RunWritesResultsSnapshotsAndXdmf) {
+TEST(Cli, RunWritesResultsSnapshotsDischargeCurveAndXdmf) {
     std::string scene = read_text(kTiny);
     scene.replace(scene.find("  check_every: 100"), 18, "  check_every: 100\n  snapshot_every: 20000");
     const std::string path = write_file("snap.yaml", scene);
     const fs::path out = temp_dir() / "snap.h5";
-    const Output o = run_hopper("run " + path + " --quiet --threads 2 --out " + out.string());
+    const Output o = run_hopper("run " + path + " --quiet --threads 2 --stage-snapshots --out " + out.string());
     ASSERT_EQ(o.code, 0) << o.text;
     EXPECT_NE(o.text.find("avalanche size s = "), std::string::npos) << o.text;
     const auto rows = ResultsFile::read_rows(out.string());
     ASSERT_EQ(rows.size(), 1u);
     EXPECT_EQ(rows[0].reason, EndReason::Clogged);
+    expect_stage_snapshots_and_curve(out, rows[0]);
     EXPECT_NE(o.text.find("s = " + std::to_string(rows[0].avalanche_size)), std::string::npos);
     // a second run does not silently replace finished results
     const Output again = run_hopper("run " + path + " --quiet --out " + out.string());
