@@ -1,11 +1,12 @@
-# Beverloo's discharge rate (validation.md V-17), at the scale one lease affords: 16,000 study
+# Beverloo's discharge rate (validation.md V-17), at the scale one lease affords: 30,000 study
 # spheres (Table 1 material, softened to E = 0.7 GPa with dt scaled, which moved the D = 6 d rate
-# by 1 % in docs/accuracy.md) in a flat-bottomed silo of D0 = 30 d, filled to about 20 d as a
-# loose lattice that falls and settles, then drained through the orifice (swept over 5-8 d by
-# tools/device_bulk.sh). `hopper run` records the discharge curve (/discharge) and
+# by 1 % in docs/accuracy.md) in a flat-bottomed silo of D0 = 30 d, filled to about 37 d
+# (1.2 D0) as a loose lattice that falls and settles, then drained through the orifice (swept
+# over 6-10 d by tools/device_bulk.sh). A fill of 11 d measured 20 % less over 20-70 % than over
+# 10-40 %: the rate needs the fill height. `hopper run` records the discharge curve (/discharge) and
 # `tools/beverloo` fits W = C rho_b sqrt(g) (D - k d)^(5/2) over 20-70 % of the mass.
 particles:
-  count: 16000
+  count: 30000
   diameter: 1.0e-3        # m
   density: 2500           # kg/m^3
   young_modulus: 70.0e9   # Pa
@@ -21,7 +22,7 @@ neighbor_skin: 0.1 d
 stages: [pour, settle, discharge]
 pour:
   mode: lattice
-  height: 40 d            # the loose lattice's top; it settles to about 20 d
+  height: 80 d            # the loose lattice's top; it settles to about 37 d
   seed: 1
 settle:
   kinetic_energy: 6.5e-13 # J per particle (mean speed ~1 mm/s)
@@ -32,7 +33,7 @@ discharge:
   clog_window: 0.2
   clog_speed: 5.0e-3
   clog_region: 3
-  time_limit: 4.0         # s; tools/device_bulk.sh stops each outlet past 70 % of the mass
+  time_limit: 4.0         # s; tools/device_bulk.sh sets it per outlet, past 70 % of the mass
 output:
   check_every: 200
   snapshot_every: 100000  # one snapshot of the settled bed before the opening gives phi

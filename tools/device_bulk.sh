@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
 # The bulk checks of validation.md C on the GPU, after a CUDA build in build-gpu/ (the device
-# tool runs it from the repository root; the runs come back packed in $OUT/bulk-<part>.tar.gz):
+# tool runs it from the repository root; each run comes back packed in $OUT/bulk-<run>.tar.gz,
+# at most 8 files in all):
 #   PARTS="repose-soft repose-stiff beverloo" bash tools/device_bulk.sh
 # repose-soft (V-16, the drained angle of repose, input/repose_D6.yaml): E x 0.01 with e = 0.8
 #   for seeds 1..SEEDS (default 5) and e = 0.5 for seeds 1 and 2;
 # repose-stiff: the study's stiffness, E x 1, seed 1 (the angle must not depend on E or e);
-# beverloo (V-17, input/beverloo.yaml): the outlets OUTLETS (default "5 6 7 8", in d), each
-#   run until the Beverloo rate (C = 0.58, k = 1.5, phi = 0.6) would have emptied it 1.2 times.
+# beverloo (V-17, input/beverloo.yaml): the outlets OUTLETS (default "10 8 7 6", in d), each
+#   run for 0.95 N / W with W the Beverloo rate (C = 0.58, k = 1.5, phi = 0.6): past 70 % out.
 # Each run keeps only its stage snapshots (--stage-snapshots) and its discharge curve; then
 # `tools/repose` and `tools/beverloo` read them here.
 set -uo pipefail
 OUT=${OUT:-device-out}
 PARTS=${PARTS:-repose-soft repose-stiff beverloo}
 SEEDS=${SEEDS:-5}
-OUTLETS=${OUTLETS:-5 6 7 8}
+OUTLETS=${OUTLETS:-10 8 7 6}
 mkdir -p "$OUT"
 log="$OUT/bulk.log"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$log"
@@ -24,7 +25,8 @@ run() {  # part, name, scene, time limit [s]
     timeout "$4" build-gpu/hopper run "$3" --backend cuda --out "$dir/$2.h5" --overwrite --quiet \
         --stage-snapshots > "$dir/$2.log" 2>&1
     echo "$2: rc=$? after $((SECONDS - t0)) s: $(grep -v '^warning' "$dir/$2.log" | tail -n 2 | tr '\n' ' ')" | tee -a "$log"
-    tar -czf "$OUT/bulk-$1.tar.gz" -C /tmp/bulk "$1"  # after every run: a cut-off call keeps what ran
+    # one archive per run (each comes back if under 16 MiB), written as soon as the run ends
+    tar -czf "$OUT/bulk-$2.tar.gz" -C "$dir" "$2.h5" "$2.log"
 }
 repose_variant() {  # seed, restitution, stiffness scale -> scene file
     local f="/tmp/repose_s$1_e$2_E$3.yaml"
@@ -41,11 +43,11 @@ for part in $PARTS; do
             run "$part" repose_s1_e0.8_E1 "$(repose_variant 1 0.8 1)" 300 ;;
         beverloo)
             for D in $OUTLETS; do
-                # 1.2 N / W_Beverloo: W = 0.58 * 0.6 * (6 / pi d^3) sqrt(g) ((D - 1.5) d)^2.5
-                limit=$(python3 -c "print(round(1.2 * 16000 / (65.8 * ($D - 1.5) ** 2.5), 2))")
+                # 0.95 N / W_Beverloo: W = 0.58 * 0.6 * (6 / pi d^3) sqrt(g) ((D - 1.5) d)^2.5
+                limit=$(python3 -c "print(round(0.95 * 30000 / (65.8 * ($D - 1.5) ** 2.5), 2))")
                 sed -e "s/^  orifice_diameter: 6 d/  orifice_diameter: $D d/" \
                     -e "s/^  time_limit: 4.0 .*/  time_limit: $limit/" input/beverloo.yaml > "/tmp/beverloo_D$D.yaml"
-                run "$part" "beverloo_D$D" "/tmp/beverloo_D$D.yaml" 200
+                run "$part" "beverloo_D$D" "/tmp/beverloo_D$D.yaml" 150
             done ;;
         *) echo "unknown part $part" | tee -a "$log" ;;
     esac
