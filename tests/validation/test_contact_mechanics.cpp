@@ -170,43 +170,13 @@ TEST(ContactMechanics, SlidingTurnsIntoRollingOnAPlane) {
     EXPECT_NEAR(s.omega[0].y * kR, s.velocity[0].x, 1e-5);
 }
 
-// The cylinder wall's friction on a sphere that hits it moving down: the tangential impulse
-// points up (it slows the downward slip) and spins the sphere so that its contact point rolls
-// down the wall; in gross sliding the impulse is mu times the normal one (rigid-body law).
-TEST(ContactMechanics, CylinderWallFrictionOpposesTheSlip) {
-    const Real vr = 0.5, vz = -2.0, mu = 0.2;
-    const SceneDesc s = test::scene(test::study_particles_yaml(0.8) + R"(funnel:
-  diameter: 15 d
-  orifice_diameter: 3 d
-gravity: 0
-time_step: 5.0e-8
-stages: [pour]
-pour:
-  mode: given
-  particles:
-    - {position: [6.99 d, 0, 20 d], velocity: [0.5, 0, -2.0]}
-)");
-    test::Engine e(s);
-    e.advance(20000);  // 1 ms: in, bounced and away from the wall
-    const ParticleStore& p = e.state().particles;
-    ASSERT_LT(p.velocity[0].x, 0) << "no rebound";
-    const Real jn = vr - p.velocity[0].x;  // normal impulse per mass (inward)
-    const Real jt = p.velocity[0].z - vz;  // tangential impulse per mass, up > 0
-    EXPECT_GT(jt, 0) << "the wall's friction pushed the sliding sphere down";
-    EXPECT_NEAR(jt / jn, mu, 0.01 * mu) << "gross sliding: J_t = mu J_n";
-    // torque -c n x F_t with n = -x (wall to sphere), F_t up: omega_y = 5 J_t / (2 R) < 0 ...
-    // the contact point (at +R x) then moves down, with the slip
-    const Real R = s.radius();
-    EXPECT_NEAR(p.omega[0].y, -2.5 * jt / R, 0.02 * 2.5 * jt / R);
-}
+namespace {
 
-// A cylinder wall whose surface slides up at u acts on a sphere as a still wall on the same
-// sphere moving u slower (Galilean invariance of the contact law): the same bounce, the same
-// impulse and spin, the vertical velocity shifted by u. This is what the Janssen check relies on.
-TEST(ContactMechanics, SlidingCylinderWallActsAsTheStillWallInTheWallsFrame) {
-    const Real u = 0.5;
-    auto bounce = [](Real vz, Real wall_speed) {
-        const SceneDesc s = test::scene(test::study_particles_yaml(0.8) + fmt::format(R"(funnel:
+/// One sphere thrown at the cylinder wall (radial speed 0.5 m/s outward, vertical vz, no
+/// gravity), the wall's surface sliding up at wall_speed; its velocity and spin after 1 ms
+/// (in, bounced and away from the wall).
+std::pair<Vec3, Vec3> cylinder_bounce(Real vz, Real wall_speed) {
+    const SceneDesc s = test::scene(test::study_particles_yaml(0.8) + fmt::format(R"(funnel:
   diameter: 15 d
   orifice_diameter: 3 d
   cylinder_wall_speed: {}
@@ -218,13 +188,37 @@ pour:
   particles:
     - {{position: [6.99 d, 0, 20 d], velocity: [0.5, 0, {}]}}
 )", wall_speed, vz));
-        test::Engine e(s);
-        e.advance(20000);
-        const ParticleStore& p = e.state().particles;
-        return std::pair{p.velocity[0], p.omega[0]};
-    };
-    const auto [v_still, w_still] = bounce(-u, 0);
-    const auto [v_slide, w_slide] = bounce(0, u);
+    test::Engine e(s);
+    e.advance(20000);
+    const ParticleStore& p = e.state().particles;
+    return {p.velocity[0], p.omega[0]};
+}
+
+}  // namespace
+
+// The cylinder wall's friction on a sphere that hits it moving down: the tangential impulse
+// points up (it slows the downward slip) and spins the sphere so that its contact point rolls
+// down the wall; in gross sliding the impulse is mu times the normal one (rigid-body law).
+TEST(ContactMechanics, CylinderWallFrictionOpposesTheSlip) {
+    const Real vr = 0.5, vz = -2.0, mu = 0.2, R = 0.5e-3;
+    const auto [v, w] = cylinder_bounce(vz, 0);
+    ASSERT_LT(v.x, 0) << "no rebound";
+    const Real jn = vr - v.x;  // normal impulse per mass (inward)
+    const Real jt = v.z - vz;  // tangential impulse per mass, up > 0
+    EXPECT_GT(jt, 0) << "the wall's friction pushed the sliding sphere down";
+    EXPECT_NEAR(jt / jn, mu, 0.01 * mu) << "gross sliding: J_t = mu J_n";
+    // torque -c n x F_t with n = -x (wall to sphere), F_t up: omega_y = 5 J_t / (2 R) < 0 ...
+    // the contact point (at +R x) then moves down, with the slip
+    EXPECT_NEAR(w.y, -2.5 * jt / R, 0.02 * 2.5 * jt / R);
+}
+
+// A cylinder wall whose surface slides up at u acts on a sphere as a still wall on the same
+// sphere moving u slower (Galilean invariance of the contact law): the same bounce, the same
+// impulse and spin, the vertical velocity shifted by u. This is what the Janssen check relies on.
+TEST(ContactMechanics, SlidingCylinderWallActsAsTheStillWallInTheWallsFrame) {
+    const Real u = 0.5;
+    const auto [v_still, w_still] = cylinder_bounce(-u, 0);
+    const auto [v_slide, w_slide] = cylinder_bounce(0, u);
     ASSERT_LT(v_still.x, 0) << "no rebound";
     EXPECT_GT(v_still.z + u, 0.01) << "the still wall gave no friction impulse";
     EXPECT_NEAR(v_slide.x, v_still.x, 1e-12);
