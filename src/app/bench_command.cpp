@@ -115,9 +115,10 @@ double listed_per_particle(const SimState& s) {
 /// position, mass, radius and two flag bytes and writes x, v, omega (234 B); the force kernel
 /// reads the cell-order index, its own x, v, omega, radius, mass and row length, reads and
 /// writes the three wall histories, writes force and torque (293 B), and per listed partner
-/// reads its index and reads and writes the tangential history (52 B); the second half kick
-/// reads v, omega, f, torque, mass, radius and writes v, omega (161 B).
-double bytes_per_particle_step(double listed) { return 234 + 293 + 161 + 52 * listed; }
+/// reads its index and reads and writes the tangential history (52 B). The second half kick
+/// runs fused at the start of the next kick+drift, on the values that kernel loads anyway, so
+/// it adds nothing (the model counted 161 B for it until the tables of 2026-12-13).
+double bytes_per_particle_step(double listed) { return 234 + 293 + 52 * listed; }
 
 /// GPU tables: one scene on the Backend interface (settling and discharge), then the replica
 /// pool's throughput for each pool size.
