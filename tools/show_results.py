@@ -33,6 +33,11 @@ def show(path):
             err = s.std(ddof=1) / np.sqrt(len(s)) if len(s) > 1 else float("nan")
             print(f"  clogged: {len(clogged)}, <s> = {s.mean():.2f} +- {err:.2f}; "
                   f"censored: {len(rows) - len(clogged)}")
+        if "discharge" in f:
+            t, out = f["discharge/time"][...], f["discharge/exits"][...]
+            rate = out[-1] / t[-1] if len(t) > 1 and t[-1] > 0 else float("nan")
+            print(f"  discharge curve: {len(t)} points over {t[-1]:.4g} s, {out[-1]} out, "
+                  f"mean rate {rate:.4g} particles/s (tools/beverloo fits the steady part)")
         if "snapshots" in f:
             print(f"  snapshots: {len(f['snapshots'])} (open {path.rsplit('.', 1)[0]}.xmf in ParaView)")
 
