@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The bulk checks of validation.md C on the GPU, after a CUDA build in build-gpu/ (the device
+# The bulk checks of validation.md C on the GPU, after tools/device_build.sh (the device
 # tool runs it from the repository root; each run comes back packed in $OUT/bulk-<run>.tar.gz,
 # at most 8 files in all):
 #   PARTS="repose-soft repose-stiff beverloo" bash tools/device_bulk.sh
@@ -11,6 +11,7 @@
 # Each run keeps only its stage snapshots (--stage-snapshots) and its discharge curve; then
 # `tools/repose` and `tools/beverloo` read them here.
 set -uo pipefail
+export LD_LIBRARY_PATH="$PWD/prebuilt/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"  # prebuilt binaries
 OUT=${OUT:-device-out}
 PARTS=${PARTS:-repose-soft repose-stiff beverloo}
 SEEDS=${SEEDS:-5}

@@ -2,11 +2,12 @@
 # The bytes each step kernel of the GPU replica pool really moves (Nsight Compute, when the
 # device machine has it), to set against the benchmark's minimal byte model
 # (bench_command.cpp, bytes_per_particle_step):
-#   R=64 bash tools/device_kernel_bytes.sh      (after a CUDA build in build-gpu/)
+#   R=64 bash tools/device_kernel_bytes.sh      (after tools/device_build.sh)
 # The benchmark runs its one-scene table first (warmup + steps per stage, 4 stages, 2 kernels
 # a step: kick_drift and forces), so the pool's kernels are those after 8 x (W + S) launches;
 # a few of the pool's warmup steps are profiled. Output: $OUT/kernel_bytes.txt.
 set -uo pipefail
+export LD_LIBRARY_PATH="$PWD/prebuilt/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"  # prebuilt binaries
 OUT=${OUT:-device-out}
 R=${R:-64}
 W=100 S=200

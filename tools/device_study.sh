@@ -23,14 +23,12 @@ work=build-gpu/study
 mkdir -p "$OUT" "$work"
 log="$OUT/progress.log"  # the card, then the study's progress (few files come back: at most 8)
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$log"
-# a build folder already configured (by tools/device_check.sh in the same call) is reused
-{ [[ -f build-gpu/CMakeCache.txt ]] || cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF; cmake --build build-gpu -j 16 --target hopper; } \
-    > /tmp/build.log 2>&1 || { tail -30 /tmp/build.log; cp /tmp/build.log "$OUT/"; exit 1; }
+# the carried prebuilt/ binaries when they match these sources, else a CMake build
+bash tools/device_build.sh 2>&1 | tee -a "$log" || { cp /tmp/build.log "$OUT/" 2> /dev/null; exit 1; }
+export LD_LIBRARY_PATH="$PWD/prebuilt/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 # TESTS=1: the CUDA backend tests first (after a change to the engine or its saved image)
 if [[ -n "${TESTS:-}" ]]; then
-    cmake --build build-gpu -j 16 --target backend_tests > /tmp/build-tests.log 2>&1 &&
-        build-gpu/tests/backend_tests --gtest_filter='*/cuda' 2>&1 | tail -n 30 | tee -a "$log"
+    build-gpu/tests/backend_tests --gtest_filter='*/cuda' 2>&1 | tail -n 30 | tee -a "$log"
 fi
 inflight="$work/$name.h5.rank0.inflight.h5"
 if [[ ! -f "$work/$name.h5" ]]; then  # a fresh machine: start from the newest rows we have

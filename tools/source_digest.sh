@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# A digest of everything the GPU build compiles (CMake files, src, cuda, mpi, tests): a
+# prebuilt binary is used on the device only while its digest matches the sources there.
+cd "$(dirname "$0")/.." && find CMakeLists.txt src cuda mpi tests -type f \( -name '*.cpp' -o -name '*.hpp' \
+    -o -name '*.cu' -o -name '*.cuh' -o -name '*.h' -o -name 'CMakeLists.txt' \) -print0 2>/dev/null |
+    sort -z | xargs -0 sha1sum | sha1sum | cut -d' ' -f1
