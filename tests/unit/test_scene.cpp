@@ -83,6 +83,14 @@ TEST(Scene, FrictionCapIsTotalOrSpring) {
     EXPECT_TRUE(make_sim_params(s).particle_wall.cap_spring_only);
 }
 
+TEST(Scene, CylinderWallSpeedIsSlowAndReachesTheGeometry) {
+    expect_error(replace(kBase, "  orifice_diameter: 3 d", "  orifice_diameter: 3 d\n  cylinder_wall_speed: 2"), 7,
+                 "funnel.cylinder_wall_speed: must be at most 1 m/s");
+    const SceneDesc s = parse_scene(replace(kBase, "  orifice_diameter: 3 d", "  orifice_diameter: 3 d\n  cylinder_wall_speed: -1e-3"), "t");
+    EXPECT_DOUBLE_EQ(make_sim_params(s).funnel.cylinder_wall_speed, -1e-3);
+    EXPECT_DOUBLE_EQ(make_sim_params(parse_scene(kBase, "t")).funnel.cylinder_wall_speed, 0);
+}
+
 TEST(Scene, NegativeRadiusOrDiameter) {
     expect_error(replace(kBase, "diameter: 1.0e-3", "diameter: -1.0e-3"), 3, "particles.diameter: must be positive");
 }
