@@ -30,27 +30,21 @@ namespace {
 
 /// --stage-snapshots: whether a check (or the end of the run) is due a snapshot besides the
 /// periodic ones: when the stage has just changed (the poured pile, the settled pile at the
-/// opening) and for the final state, each step written once.
+/// opening) and for the final state, unless a snapshot of that step was already written.
 class StageSnapshots {
 public:
-    StageSnapshots(bool on, int64_t every) : m_on(on), m_every(every) {}
+    explicit StageSnapshots(bool on) : m_on(on) {}
+    /// Every snapshot written (periodic or not) reports its step here.
+    void wrote(int64_t step) { m_written = step; }
     bool due_at_check(const StageState& s) {
-        const int64_t step = s.counters.step;
-        if (m_every > 0 && step % m_every == 0) m_written = step;  // the periodic one came first
         const bool changed = s.stage != m_stage;
         m_stage = s.stage;
-        return m_on && changed && take(step);
+        return changed && due_at_end(s);
     }
-    bool due_at_end(const StageState& s) { return m_on && take(s.counters.step); }
+    bool due_at_end(const StageState& s) const { return m_on && s.counters.step != m_written; }
 
 private:
-    bool take(int64_t step) {
-        if (step == m_written) return false;
-        m_written = step;
-        return true;
-    }
     bool m_on;
-    int64_t m_every;
     Stage m_stage = Stage::Pour;
     int64_t m_written = -1;
 };
@@ -151,7 +145,7 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     }
     ProgressLine progress(scene, !o.quiet && writer);
     DischargeCurve curve;
-    StageSnapshots stage_snapshots(o.stage_snapshots, scene.snapshot_every);
+    StageSnapshots stage_snapshots(o.stage_snapshots);
     RunHooks hooks;
     // snapshots and checkpoints hold the whole scene in id order, gathered to rank 0: the
     // files do not depend on the rank count
@@ -160,6 +154,7 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         b.store(mine);
         const SimState all = gather_state(comm, mine);
         if (writer) snapshots->write(all.particles, s.counters.step, s.counters.step * scene.time_step);
+        stage_snapshots.wrote(s.counters.step);
     };
     hooks.on_checkpoint = [&](const StageState& s, const Backend& b) {
         if (o.checkpoint_every <= 0 || s.counters.step % o.checkpoint_every != 0) return;
@@ -251,7 +246,7 @@ int run_command(const RunOptions& o) {
     ProgressLine progress(scene, !o.quiet);
 
     DischargeCurve curve;
-    StageSnapshots stage_snapshots(o.stage_snapshots, scene.snapshot_every);
+    StageSnapshots stage_snapshots(o.stage_snapshots);
     RunHooks hooks;
     hooks.on_check = [&](const StageState& s, const Observation& obs) {
         progress.update(s, obs);
@@ -262,6 +257,7 @@ int run_command(const RunOptions& o) {
         SimState state;
         b.store(state);
         snapshots.write(state.particles, s.counters.step, s.counters.step * scene.time_step);
+        stage_snapshots.wrote(s.counters.step);
     };
     hooks.on_checkpoint = [&](const StageState& s, const Backend& b) {
         if (o.checkpoint_every <= 0 || s.counters.step % o.checkpoint_every != 0) return;

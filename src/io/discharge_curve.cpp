@@ -1,7 +1,5 @@
 #include "io/discharge_curve.hpp"
 
-#include <string>
-
 namespace hopper {
 
 void DischargeCurve::record(const StageState& s, double dt) {
@@ -15,9 +13,7 @@ void DischargeCurve::record(const StageState& s, double dt) {
 void DischargeCurve::write(hid_t file) const {
     if (empty()) return;
     H5Handle g = h5_open_or_create_group(file, "discharge");
-    for (const char* name : {"time", "exits"})  // a restarted run replaces the curve it had
-        if (h5_exists(g, name)) h5_check(H5Ldelete(g, name, H5P_DEFAULT), "deleting /discharge/" + std::string(name));
-    h5_write(g, "time", m_time);
+    h5_write(g, "time", m_time);  // replaces the curve a restarted run had
     h5_write(g, "exits", m_exits);
     h5_write_string_attribute(g, "description",
                               "particles counted out (exits) against the time since the orifice "
