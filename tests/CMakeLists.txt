@@ -63,26 +63,18 @@ if(DEBIAN_PYTHON3)
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/xdmf_test
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/xdmf_sidecar.cmake)
   set_tests_properties(xdmf_sidecar_opens PROPERTIES LABELS e2e)
-  # tools/report recovers known answers from synthetic results
-  add_test(NAME tools_report_recovers_known_answers
-           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_report.py
-                   ${PROJECT_SOURCE_DIR}/tools/report ${CMAKE_CURRENT_BINARY_DIR}/tools_report)
-  set_tests_properties(tools_report_recovers_known_answers PROPERTIES LABELS tools)
-  # tools/invariance tells a same-distribution variant from a shifted one
-  add_test(NAME tools_invariance_tells_same_from_shifted
-           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_invariance.py
-                   ${PROJECT_SOURCE_DIR}/tools/invariance ${CMAKE_CURRENT_BINARY_DIR}/tools_invariance)
-  set_tests_properties(tools_invariance_tells_same_from_shifted PROPERTIES LABELS tools)
-  # tools/repose recovers the angle of synthetic craters
-  add_test(NAME tools_repose_recovers_crater_angles
-           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_repose.py
-                   ${PROJECT_SOURCE_DIR}/tools/repose ${CMAKE_CURRENT_BINARY_DIR}/tools_repose)
-  set_tests_properties(tools_repose_recovers_crater_angles PROPERTIES LABELS tools)
-  # tools/beverloo recovers phi, C, k and the exponent of synthetic discharges
-  add_test(NAME tools_beverloo_recovers_known_law
-           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_beverloo.py
-                   ${PROJECT_SOURCE_DIR}/tools/beverloo ${CMAKE_CURRENT_BINARY_DIR}/tools_beverloo)
-  set_tests_properties(tools_beverloo_recovers_known_law PROPERTIES LABELS tools)
+  # each analysis tool against synthetic files with known answers: tests/tools/test_<tool>.py
+  # runs tools/<tool> and checks what it recovers
+  function(hopper_tool_test name tool)
+    add_test(NAME ${name}
+             COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_${tool}.py
+                     ${PROJECT_SOURCE_DIR}/tools/${tool} ${CMAKE_CURRENT_BINARY_DIR}/tools_${tool})
+    set_tests_properties(${name} PROPERTIES LABELS tools)
+  endfunction()
+  hopper_tool_test(tools_report_recovers_known_answers report)
+  hopper_tool_test(tools_invariance_tells_same_from_shifted invariance)  # same vs shifted law
+  hopper_tool_test(tools_repose_recovers_crater_angles repose)
+  hopper_tool_test(tools_beverloo_recovers_known_law beverloo)  # phi, C, k, the exponent
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py
