@@ -67,8 +67,11 @@ bench_args="--backend cuda --scene input/flat_D3.yaml --pile /tmp/flat_D3.pile.h
 export bench_args
 # with the large single scenes: the 40,000-particle critical-angle hopper and a million-particle box
 # (the CPU rows on every core of the machine, not the two of the MPI steps)
+# (LARGE="" leaves the large scenes out: their piles take minutes to settle on a fresh machine)
+LARGE=${LARGE-input/critical_theta77_N40k.yaml input/box_1M.yaml}
+export LARGE
 step bench 420 bash -c 'OMP_NUM_THREADS=$(nproc) build-gpu/hopper bench $bench_args --replicas 1 8 64 256 1024 \
-    --large input/critical_theta77_N40k.yaml input/box_1M.yaml'
+    ${LARGE:+--large $LARGE}'
 # both GPU tables in each precision mode, from the same pile
 step precision 300 bash -c 'build-gpu/hopper bench $bench_args --replicas 64 1024 --precisions double mixed float'
 for lanes in $LANES; do
