@@ -3,11 +3,14 @@
 # tool runs it from the repository root; each run comes back packed in $OUT/bulk-<run>.tar.gz,
 # at most 8 files in all):
 #   PARTS="repose-soft repose-stiff beverloo" bash tools/device_bulk.sh
+#   SILO=input/beverloo_40d.yaml OUTLETS="5 6 8 10" FRACTION=0.75 PARTS=beverloo bash tools/device_bulk.sh
 # repose-soft (V-16, the drained angle of repose, input/repose_D6.yaml): E x 0.01 with e = 0.8
 #   for seeds 1..SEEDS (default 5) and e = 0.5 for seeds 1 and 2;
 # repose-stiff: the study's stiffness, E x 1, seed 1 (the angle must not depend on E or e);
-# beverloo (V-17, input/beverloo.yaml): the outlets OUTLETS (default "10 8 7 6", in d), each
-#   run for 0.95 N / W with W the Beverloo rate (C = 0.58, k = 1.5, phi = 0.6): past 70 % out.
+# beverloo (V-17, the silo SILO, default input/beverloo.yaml; input/beverloo_40d.yaml is
+#   validation.md's 40 d silo): the outlets OUTLETS (default "10 8 7 6", in d), each run for
+#   FRACTION (default 0.95) N / W with W the Beverloo rate (C = 0.58, k = 1.5, phi = 0.6), past
+#   the 70 % of the mass the fit needs; 0.75 saves a fifth of the steps.
 # Each run keeps only its stage snapshots (--stage-snapshots) and its discharge curve; then
 # `tools/repose` and `tools/beverloo` read them here.
 set -uo pipefail
@@ -16,6 +19,8 @@ OUT=${OUT:-device-out}
 PARTS=${PARTS:-repose-soft repose-stiff beverloo}
 SEEDS=${SEEDS:-5}
 OUTLETS=${OUTLETS:-10 8 7 6}
+SILO=${SILO:-input/beverloo.yaml}
+FRACTION=${FRACTION:-0.95}
 mkdir -p "$OUT"
 log="$OUT/bulk.log"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$log"
@@ -43,12 +48,16 @@ for part in $PARTS; do
         repose-stiff)
             run "$part" repose_s1_e0.8_E1 "$(repose_variant 1 0.8 1)" 300 ;;
         beverloo)
+            silo=$(basename "$SILO" .yaml)
+            count=$(sed -n 's/^  count: \([0-9]*\).*/\1/p' "$SILO")
             for D in $OUTLETS; do
-                # 0.95 N / W_Beverloo: W = 0.58 * 0.6 * (6 / pi d^3) sqrt(g) ((D - 1.5) d)^2.5
-                limit=$(python3 -c "print(round(0.95 * 30000 / (65.8 * ($D - 1.5) ** 2.5), 2))")
+                # FRACTION N / W_Beverloo: W = 0.58 * 0.6 * (6 / pi d^3) sqrt(g) ((D - 1.5) d)^2.5
+                limit=$(python3 -c "print(round($FRACTION * $count / (65.8 * ($D - 1.5) ** 2.5), 2))")
                 sed -e "s/^  orifice_diameter: 6 d/  orifice_diameter: $D d/" \
-                    -e "s/^  time_limit: 4.0 .*/  time_limit: $limit/" input/beverloo.yaml > "/tmp/beverloo_D$D.yaml"
-                run "$part" "beverloo_D$D" "/tmp/beverloo_D$D.yaml" 220
+                    -e "s/^  time_limit: 4.0 .*/  time_limit: $limit/" "$SILO" > "/tmp/${silo}_D$D.yaml"
+                # the wall-time limit: about 40 us per step of 3.2 us per 30,000 particles, twice over
+                wall=$(python3 -c "print(int(60 + 2 * ($limit + 0.5) / 3.2e-6 * 40e-6 * $count / 30000))")
+                run "$part" "${silo}_D$D" "/tmp/${silo}_D$D.yaml" "$wall"
             done ;;
         *) echo "unknown part $part" | tee -a "$log" ;;
     esac
