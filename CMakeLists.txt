@@ -93,6 +93,7 @@ add_library(hopper_core STATIC
   src/scene/yaml_reader.cpp
   src/scene/scene_loader.cpp
   src/scene/funnel_shape.cpp
+  src/scene/rough_floor.cpp
   src/model/features.cpp
   src/model/sim_params.cpp
   src/model/timestep_analysis.cpp

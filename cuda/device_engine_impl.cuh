@@ -177,7 +177,8 @@ __global__ void cell_keys(V d) {
     // particles out of the simulation park in the slot's last cell: every slot keeps its own
     // index range through the sort
     uint32_t cell = d.grid.cells_per_slot - 1;
-    if ((d.state[i] == kActive || d.state[i] == kGhost) && d.status[slot].running) {
+    const uint8_t s = d.state[i];
+    if ((s == kActive || s == kGhost || s == kFixed) && d.status[slot].running) {
         const Vec3 x = d.x[i];
         cell = d.grid.cell(d.grid.cx(x.x), d.grid.cy(x.y), d.grid.cz(x.z));
     }
@@ -974,7 +975,9 @@ void DeviceEngine<FS>::load_slot(int slot, const ParticleStore& p, const Contact
         f[id] = p.force[a];
         radius[id] = p.radius[a];
         mass[id] = p.mass[a];
-        state[id] = !p.active[a] ? kOut : owned && !(*owned)[a] ? kGhost : kActive;
+        state[id] = !p.active[a] ? kOut
+                    : p.active[a] == kFixedParticle ? kFixed
+                    : owned && !(*owned)[a] ? kGhost : kActive;
         exited[id] = p.exited[a];
         if constexpr (FS::kFriction) {
             w[id] = p.omega[a];
@@ -1076,9 +1079,10 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows,
     std::vector<int32_t> index_of(n, -1);
     for (int64_t id = 0; id < n; ++id) {
         const int64_t q = at[id];
-        if (state[q] != kActive) continue;
+        if (state[q] != kActive && state[q] != kFixed) continue;
         index_of[id] = static_cast<int32_t>(p.size());
         p.append(id, x[q], v[q], w[q], radius[q], mass[q], Vec3{});
+        p.active.back() = state[q];  // kMovingParticle or kFixedParticle
         p.force.back() = f[q];
         p.exited.back() = exited[q];
         if constexpr (FS::kFriction) {
@@ -1089,7 +1093,7 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows,
     }
     for (int64_t id = 0; id < n; ++id) {
         const int64_t q = at[id];
-        if (state[q] != kActive) continue;
+        if (state[q] != kActive && state[q] != kFixed) continue;
         for (int e = 0; e < count[q]; ++e) {
             const int64_t pq = partner[e * n + q] - base;
             const int64_t pid = id_at[pq];
@@ -1146,7 +1150,8 @@ void DeviceEngine<FS>::start_replica(int slot, const PourPlan& plan) {
         throw RunError("a pour plan of " + std::to_string(p.size()) +
                        " particles does not fit a slot of " + std::to_string(n));
     std::vector<uint8_t> state(n), exited(n, 0);
-    for (int64_t i = 0; i < n; ++i) state[i] = i < plan.layer_end[0] ? kActive : kPending;
+    for (int64_t i = 0; i < n; ++i)
+        state[i] = p.active[i] == kFixedParticle ? kFixed : i < plan.layer_end[0] ? kActive : kPending;
     std::vector<int64_t> layer_end(n, n);
     std::copy(plan.layer_end.begin(), plan.layer_end.end(), layer_end.begin());
     m_x.upload(p.position.data(), n, base, m_stream);

@@ -5,6 +5,7 @@
 
 #include "core/host_device.hpp"
 #include "core/vec3.hpp"
+#include "physics/particle_forces.hpp"
 #include "physics/walls.hpp"
 #include "sim/observation.hpp"
 #include "sim/stage_machine.hpp"
@@ -16,9 +17,16 @@ namespace hopper::cuda {
 constexpr int kMaxRow = 32;
 
 /// Values of the per-particle state byte. Kernels integrate and compute forces for kActive
-/// only; a partner is present when its state is kActive or kGhost (another rank's particle,
-/// refreshed every step; pending particles are never anyone's partner).
-enum ParticleState : uint8_t { kOut = 0, kActive = 1, kPending = 2, kGhost = 3 };
+/// only; a partner is present when its state is kActive, kGhost (another rank's particle,
+/// refreshed every step) or kFixed (a glued sphere of a rough floor, physics/particle_forces.hpp);
+/// pending particles are never anyone's partner.
+enum ParticleState : uint8_t {
+    kOut = 0,
+    kActive = kMovingParticle,
+    kPending = 2,
+    kGhost = 3,
+    kFixed = kFixedParticle
+};
 
 /// A uniform grid of cells over one replica's funnel; every replica has its own copy of it,
 /// and the cell key (slot, cell) keeps neighbour search inside a replica. Centres outside are

@@ -4,6 +4,8 @@
 # floor form a crater at the angle of repose from the orifice rim to the wall; the last
 # snapshot holds it and `tools/repose` fits its slope. Variants: young_modulus_scale and
 # particles.restitution (the angle must not depend on them), pour.seed for the scatter.
+# The floor is rough (glued spheres): with no rolling resistance, grains on the smooth plane
+# roll away and the residue spreads towards a monolayer (docs/verification.md).
 particles:
   count: 9000
   diameter: 1.0e-3        # m
@@ -15,6 +17,7 @@ particles:
 funnel:
   diameter: 30 d
   orifice_diameter: 6 d
+  floor: rough
 time_step: 5.0e-7
 neighbor_skin: 0.1 d
 stages: [pour, settle, discharge]

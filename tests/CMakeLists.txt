@@ -41,7 +41,8 @@ hopper_test(validation_tests LABEL validation SOURCES
   validation/test_energy.cpp
   validation/test_contact_mechanics.cpp
   validation/test_chung_ooi.cpp
-  validation/test_hard_cases.cpp)
+  validation/test_hard_cases.cpp
+  validation/test_rough_floor.cpp)
 hopper_test(backend_tests LABEL backend SOURCES
   backend/test_backends.cpp
   backend/test_hard_cases_on_backends.cpp)

@@ -26,8 +26,8 @@ inline SceneDesc scene(const std::string& yaml) { return parse_scene(yaml, "<tes
 
 /// 250 softened spheres (E = 0.7 GPa) as a jittered lattice in an 8 d funnel with a 2.4 d
 /// orifice: within a few thousand steps it falls onto the baffle and the walls and forms a
-/// contact network; opened, it flows out.
-inline SceneDesc lattice_pile() {
+/// contact network; opened, it flows out. `funnel_extra` adds lines to the funnel section.
+inline SceneDesc lattice_pile(const std::string& funnel_extra = "") {
     return scene(R"(particles:
   count: 250
   diameter: 1.0e-3
@@ -39,7 +39,7 @@ inline SceneDesc lattice_pile() {
 funnel:
   diameter: 8 d
   orifice_diameter: 2.4 d
-time_step: 2.0e-6
+)" + funnel_extra + R"(time_step: 2.0e-6
 pour:
   mode: lattice
   height: 16 d

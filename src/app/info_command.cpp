@@ -7,6 +7,7 @@
 #include "model/precision_check.hpp"
 #include "model/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
+#include "scene/rough_floor.hpp"
 #include "state/memory_estimate.hpp"
 
 namespace hopper {
@@ -22,6 +23,9 @@ int info_command(const std::string& path) {
                "cone height {:.4g} m\n",
                s.funnel_diameter, s.funnel_diameter / s.diameter, s.orifice_diameter,
                s.orifice_diameter / s.diameter, s.cone_angle_deg, shape.cone_top_z);
+    if (s.rough_floor)
+        fmt::print("  floor       rough: {} glued spheres of d on the bottom (ids 0 to {}), infinite mass\n",
+                   rough_floor_sites(s).size(), rough_floor_sites(s).size() - 1);
     if (s.cylinder_wall_speed != 0)
         fmt::print("  wall motion the cylinder's surface slides {} at {:.4g} m/s\n",
                    s.cylinder_wall_speed > 0 ? "up" : "down", std::abs(s.cylinder_wall_speed));

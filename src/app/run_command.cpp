@@ -122,6 +122,9 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
 int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& features,
                    const SimParams& params, BackendKind kind, const std::string& out,
                    const std::string& checkpoint_path, const Comm& comm) {
+    if (scene.rough_floor)  // the halo exchange does not carry the glued state yet
+        throw RunError(scene.path + ": funnel.floor: rough runs a replica on one rank; run it "
+                       "without mpirun (a study over ranks gives each rank whole replicas)");
     OwnershipMap map = default_slab_map(params, comm.size());
     if (scene.decomposition_graph)
         map = make_graph_map(map.grid, std::vector<double>(map.grid.cells(), 1.0), comm.size());

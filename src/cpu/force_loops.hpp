@@ -11,7 +11,7 @@
 
 namespace hopper {
 
-/// Contact, wall and gravity forces on every active particle: one loop iteration per particle
+/// Contact, wall and gravity forces on every moving particle (a glued one needs none): one loop iteration per particle
 /// over its own row (particle_forces), so no two iterations write the same memory and there
 /// are no atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
 template <class FS>
@@ -24,7 +24,7 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
     const ForceParams fp = force_params(prm);
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < n; ++i) {
-        if (!p.active[i] || (owned && !owned[i])) continue;
+        if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
         const RowView row{rows.partner.data(), FS::kFriction ? rows.history.data() : nullptr,
                           rows.row_start[i], 1,
                           static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
@@ -47,7 +47,7 @@ FirstHalfStep kick_drift(const SimParams& prm, ParticleStore& p, const std::vect
     Real max_disp2 = 0;
 #pragma omp parallel for reduction(+ : exits) reduction(max : max_disp2) schedule(static)
     for (int64_t i = 0; i < n; ++i) {
-        if (!p.active[i] || (owned && !owned[i])) continue;
+        if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
         const Real inv_m = 1 / p.mass[i];
         half_kick<typename FS::StateReal>(p.velocity[i], p.force[i], inv_m, dt);
         if constexpr (FS::kFriction)
@@ -73,7 +73,7 @@ void second_kick(const SimParams& prm, ParticleStore& p, const uint8_t* owned = 
     const int64_t n = static_cast<int64_t>(p.size());
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < n; ++i) {
-        if (!p.active[i] || (owned && !owned[i])) continue;
+        if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
         half_kick<typename FS::StateReal>(p.velocity[i], p.force[i], 1 / p.mass[i], prm.dt);
         if constexpr (FS::kFriction)
             half_kick<typename FS::StateReal>(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), prm.dt);
@@ -95,7 +95,7 @@ Observation observe_particles(const SimParams& prm, const ParticleStore& p, cons
 #pragma omp parallel for reduction(+ : active, in_funnel, energy, potential, nonfinite, escaped) \
     reduction(max : near, top, fastest, deepest) schedule(static)
     for (int64_t i = 0; i < n; ++i) {
-        if (!p.active[i] || (owned && !owned[i])) continue;
+        if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
         ++active;
         if (!p.exited[i]) ++in_funnel;
         const Vec3 w = FS::kFriction ? p.omega[i] : Vec3{};

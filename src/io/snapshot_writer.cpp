@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "physics/particle_forces.hpp"
 
 namespace hopper {
 
@@ -16,8 +17,10 @@ void SnapshotWriter::write(const ParticleStore& p, int64_t step, double time) {
     std::vector<Vec3> x, v, w;
     std::vector<double> r;
     std::vector<int64_t> id;
+    int64_t fixed = 0;  // the glued spheres of a rough floor: the lowest ids
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (!p.active[i]) continue;
+        fixed += p.active[i] == kFixedParticle;
         x.push_back(p.position[i]);
         v.push_back(p.velocity[i]);
         if (p.rotation) w.push_back(p.omega[i]);
@@ -34,6 +37,7 @@ void SnapshotWriter::write(const ParticleStore& p, int64_t step, double time) {
     h5_write(g, "id", id);
     h5_write_attribute(g, "time", time);
     h5_write_attribute(g, "step", step);
+    h5_write_attribute(g, "fixed_particles", fixed);
     h5_check(H5Fflush(m_file.handle(), H5F_SCOPE_GLOBAL), "flush snapshot");
     m_entries.push_back({"/snapshots/" + name, time, x.size(), p.rotation});
     write_xdmf();

@@ -5,6 +5,7 @@
 
 #include "model/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
+#include "scene/rough_floor.hpp"
 
 namespace hopper {
 
@@ -33,7 +34,7 @@ SimParams make_sim_params(const SceneDesc& s) {
     // nothing in a funnel moves ten times faster than the fastest expected impact (or than
     // the free-fall speed over a diameter, for scenes that start at rest)
     p.speed_limit = 10 * std::max(expected_impact_speed(s), std::sqrt(s.gravity * s.diameter));
-    p.capacity = s.count;
+    p.capacity = s.count + static_cast<int64_t>(rough_floor_sites(s).size());  // floor first
     p.grid_bottom = p.removal_z - s.diameter;
     p.grid_top = s.pour_height + 2 * s.diameter;
     for (std::size_t k = 0; k < s.given.size(); ++k) {

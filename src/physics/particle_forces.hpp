@@ -7,6 +7,13 @@
 
 namespace hopper {
 
+/// Values of a particle's `active` byte (the CPU store's, the GPU's state byte) that both
+/// backends share: 0 is a particle gone, kMovingParticle one integrated, kFixedParticle a
+/// glued sphere of a rough floor (present in contacts, never integrated, a body of infinite
+/// mass). The GPU uses other values for its own states (cuda/device_layout.hpp).
+constexpr uint8_t kMovingParticle = 1;
+constexpr uint8_t kFixedParticle = 4;
+
 /// Read-only particle fields as plain pointers (both backends' stores are SoA). `omega` is null
 /// without friction. `id` may be null where indices follow particle id (then comparing indices
 /// compares ids); a store in another order (ghosts, cell order) passes its ids.
@@ -137,7 +144,9 @@ HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const Par
     const S dn = sum_r - dist;
     const S ca = ra - dn / 2, cb = rb - dn / 2;
     const S r_star = ra * rb / sum_r;
-    const S m_star = ma * mb / (ma + mb);
+    // a glued partner has infinite mass: m* is the moving body's own (as for a wall)
+    const bool fixed_a = p.active[a] == kFixedParticle, fixed_b = p.active[b] == kFixedParticle;
+    const S m_star = fixed_b ? ma : fixed_a ? mb : ma * mb / (ma + mb);
     const Vec3T<S> arm_omega =
         kF ? ca * vec_cast<S>(p.omega[a]) + cb * vec_cast<S>(p.omega[b]) : Vec3T<S>{};
     const Vec3T<F> n = vec_cast<F>(nrm);

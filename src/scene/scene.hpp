@@ -62,6 +62,9 @@ struct SceneDesc {
     Real orifice_diameter = 3e-3;   ///< D
     Real cone_angle_deg = 0;        ///< theta from the horizontal; 0 = flat bottom
     Real cylinder_wall_speed = 0;   ///< upward sliding speed of the cylinder's surface [m/s]
+    /// A floor of glued spheres on the flat bottom (scene/rough_floor.hpp) instead of the
+    /// smooth plane: what holds a heap when rolling is free (validation.md V-16)
+    bool rough_floor = false;
 
     Real gravity = 9.81;  ///< along -z [m/s^2]
     Real time_step = 5e-7;           ///< used [s]: as given (or t_R fraction), x scale^(-2/5)

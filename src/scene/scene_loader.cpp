@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "model/timestep_analysis.hpp"
 #include "physics/timestep.hpp"
 #include "scene/funnel_shape.hpp"
+#include "scene/rough_floor.hpp"
 #include "scene/scene.hpp"
 #include "scene/yaml_reader.hpp"
 
@@ -103,9 +105,18 @@ void read_given_particles(YamlSection& pour, SceneDesc& s) {
 }
 
 void check_given_particles(const SceneDesc& s, const FunnelShape& shape) {
+    const std::vector<Vec3> floor = rough_floor_sites(s);
     for (std::size_t i = 0; i < s.given.size(); ++i) {
         const GivenParticle& p = s.given[i];
         const Real r = s.given_radius(i);
+        for (const Vec3& q : floor)
+            if (norm(p.position - q) < r + s.radius())
+                throw SceneError(s.path, p.line,
+                                 fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m overlaps a "
+                                             "sphere of the rough floor at ({:.4g}, {:.4g}, {:.4g}) m; "
+                                             "raise it above z = {:.4g} m",
+                                             i, p.position.x, p.position.y, p.position.z, q.x, q.y,
+                                             q.z, floor_top(s) + r));
         if (!shape.contains(p.position, r))
             throw SceneError(s.path, p.line,
                              fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m is not inside "
@@ -168,6 +179,11 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.orifice_diameter = funnel.length("orifice_diameter", 3 * s.diameter);
     s.cone_angle_deg = funnel.number("cone_angle", 0);
     s.cylinder_wall_speed = funnel.number("cylinder_wall_speed", 0);
+    const std::string floor = funnel.text("floor", "smooth");
+    if (floor != "smooth" && floor != "rough")
+        funnel.fail("floor", "'" + floor + "' is not a floor: use smooth (the plane) or rough (a "
+                             "layer of glued spheres on it)");
+    s.rough_floor = floor == "rough";
     funnel.reject_unknown_keys();
     require(s.funnel_diameter > 0, funnel, "diameter", "must be positive");
     require(s.orifice_diameter > 0, funnel, "orifice_diameter", "must be positive");
@@ -183,6 +199,11 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
             "the funnel must be wider than two particle diameters");
     require(s.cone_angle_deg >= 0 && s.cone_angle_deg < 90, funnel, "cone_angle",
             "must lie in [0, 90) degrees from the horizontal (0 = flat bottom)");
+    require(!s.rough_floor || s.cone_angle_deg == 0, funnel, "floor",
+            "a rough floor lies on a flat bottom: set cone_angle to 0 or the floor to smooth");
+    require(!s.rough_floor || s.funnel_diameter - s.orifice_diameter >= 4 * s.diameter, funnel, "floor",
+            "a rough floor needs a ring at least two particle diameters wide between the orifice "
+            "and the cylinder");
     require(std::abs(s.cylinder_wall_speed) <= 1, funnel, "cylinder_wall_speed",
             "must be at most 1 m/s in size: the sliding wall mobilises a pile's wall friction "
             "slowly (a Janssen test uses ~1 mm/s)");
@@ -312,10 +333,11 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
         check_given_particles(s, shape);
     } else {
         require(s.count > 0, particles, "count", "must be a positive number of particles");
-        require(s.pour_height >= shape.cone_top_z + s.diameter, pour, "height",
+        const Real bottom = std::max(shape.cone_top_z, floor_top(s));
+        require(s.pour_height >= bottom + s.diameter, pour, "height",
                 fmt::format("the insertion plane ({:.4g} m) must lie at least a diameter above "
-                            "the cone top ({:.4g} m)",
-                            s.pour_height, shape.cone_top_z));
+                            "the {} ({:.4g} m)",
+                            s.pour_height, s.rough_floor ? "rough floor's top" : "cone top", bottom));
         const double capacity = shape.capacity(s.pour_height, s.radius(), s.pour_mode);
         if (static_cast<double>(s.count) > capacity)
             particles.fail("count",

@@ -6,6 +6,8 @@
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "model/features.hpp"
+#include "physics/particle_forces.hpp"
+#include "scene/rough_floor.hpp"
 
 namespace hopper {
 
@@ -15,11 +17,10 @@ constexpr Real kGapDiameters = 0.02;  // clearance between inserted particles an
 
 Pourer::Pourer(const SceneDesc& scene, uint32_t replica)
     : m_scene(scene), m_shape(funnel_shape(scene)), m_replica(replica),
-      m_mass(scene.particle_mass()) {}
+      m_mass(scene.particle_mass()), m_floor(rough_floor_sites(scene)) {}
 
-Vec3 Pourer::random_velocity(int64_t pid) const {
-    const Uniform4 u = random_uniform4(m_scene.seed, m_replica, static_cast<uint32_t>(pid),
-                                       RngPurpose::InsertVelocity, 0);
+Vec3 Pourer::random_velocity(uint32_t grain) const {
+    const Uniform4 u = random_uniform4(m_scene.seed, m_replica, grain, RngPurpose::InsertVelocity, 0);
     const Real s = m_scene.pour_speed_spread;
     return {s * (2 * u.u[0] - 1), s * (2 * u.u[1] - 1), -m_scene.pour_speed + s * (2 * u.u[2] - 1)};
 }
@@ -36,6 +37,15 @@ Real Pourer::clear_height() const {
 
 int64_t Pourer::insert(ParticleStore& store, Real highest) {
     if (done()) return 0;
+    if (m_inserted > 0 || m_floor.empty()) return insert_grains(store, highest);
+    for (const Vec3& x : m_floor) {  // the floor, glued, with the first batch
+        append(store, x, {}, {}, m_scene.radius(), m_mass);
+        store.active.back() = kFixedParticle;
+    }
+    return floor_count() + insert_grains(store, highest);
+}
+
+int64_t Pourer::insert_grains(ParticleStore& store, Real highest) {
     switch (m_scene.pour_mode) {
         case PourMode::Given: return insert_given(store);
         case PourMode::Lattice: return insert_lattice(store);
@@ -49,7 +59,7 @@ PourPlan Pourer::plan() const {
     Pourer fresh(m_scene, m_replica);
     PourPlan plan;
     plan.particles.rotation = derive_features(m_scene).friction;
-    plan.particles.reserve(m_scene.count);
+    plan.particles.reserve(floor_count() + m_scene.count);
     while (!fresh.done()) {
         if (fresh.insert(plan.particles, -1e300) == 0)
             throw RunError("the pour could not place a single particle on the insertion plane");
@@ -71,6 +81,7 @@ void PourPlan::append_layer(int64_t k, ParticleStore& store) const {
         store.append(p.id[i], p.position[i], p.velocity[i], p.rotation ? p.omega[i] : Vec3{},
                      p.radius[i], p.mass[i], Vec3{});
         store.force.back() = p.force[i];
+        store.active.back() = p.active[i];  // glued floor spheres stay glued
     }
 }
 
@@ -85,8 +96,7 @@ int64_t Pourer::insert_layer(ParticleStore& store) {
         bool found = false;
         Vec3 x{};
         for (int attempt = 0; attempt < kMaxAttempts && !found; ++attempt) {
-            const Uniform4 u = random_uniform4(m_scene.seed, m_replica,
-                                               static_cast<uint32_t>(m_inserted),
+            const Uniform4 u = random_uniform4(m_scene.seed, m_replica, grain(),
                                                RngPurpose::InsertPosition, attempt);
             const Real rho = disc * std::sqrt(u.u[0]), phi = 2 * M_PI * u.u[1];
             x = {rho * std::cos(phi), rho * std::sin(phi), m_scene.pour_height};
@@ -99,7 +109,7 @@ int64_t Pourer::insert_layer(ParticleStore& store) {
         }
         if (!found) break;  // layer full: this particle leads the next layer
         placed.push_back(x);
-        append(store, x, random_velocity(m_inserted), {}, m_scene.radius(), m_mass);
+        append(store, x, random_velocity(grain()), {}, m_scene.radius(), m_mass);
     }
     return m_inserted - first;
 }
@@ -109,21 +119,21 @@ int64_t Pourer::insert_lattice(ParticleStore& store) {
     const Real a = kLatticeSpacing * m_scene.diameter;
     const Real jitter = 0.2 * (a - m_scene.diameter);
     const Real margin = r * (1 + kGapDiameters) + jitter;
+    const Real bottom = floor_top(m_scene) + margin;  // lowest centre
     const int half = static_cast<int>(std::ceil(m_shape.cylinder_radius / a));
     const int64_t first = m_inserted;
-    for (Real z = margin; !done(); z += a) {
+    for (Real z = bottom; !done(); z += a) {
         if (z > m_scene.pour_height)
             throw RunError("the lattice fill ran out of room below pour.height; raise it");
         for (int iy = -half; iy <= half && !done(); ++iy)
             for (int ix = -half; ix <= half && !done(); ++ix) {
                 const Vec3 site{ix * a, iy * a, z};
-                if (!m_shape.contains(site, margin) || site.z < margin) continue;
-                const Uniform4 u = random_uniform4(m_scene.seed, m_replica,
-                                                   static_cast<uint32_t>(m_inserted),
+                if (!m_shape.contains(site, margin) || site.z < bottom) continue;
+                const Uniform4 u = random_uniform4(m_scene.seed, m_replica, grain(),
                                                    RngPurpose::InsertPosition, 0);
                 const Vec3 x = site + Vec3{jitter * (2 * u.u[0] - 1), jitter * (2 * u.u[1] - 1),
                                            jitter * (2 * u.u[2] - 1)};
-                Vec3 v = random_velocity(m_inserted);
+                Vec3 v = random_velocity(grain());
                 v.z += m_scene.pour_speed;  // a lattice starts in place: random part only
                 append(store, x, v, {}, m_scene.radius(), m_mass);
             }

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "io/pool_image_file.hpp"
+#include "physics/particle_forces.hpp"
+#include "scene/rough_floor.hpp"
 #include "backend_fixture.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
@@ -69,6 +71,38 @@ TEST_P(BackendTest, ShortRunAgreesWithCpuReference) {
     RecordProperty("max_relative_position_difference", std::to_string(dx));
     std::printf("%s vs cpu after %lld steps: positions %.3e, velocities %.3e (max relative)\n",
                 backend_name(kind()), static_cast<long long>(steps), dx, dv);
+}
+
+// The same run on a rough floor (funnel.floor: rough): the glued spheres take part in the
+// grains' contacts with infinite mass and never move, on every backend alike.
+TEST_P(BackendTest, RoughFloorPileAgreesWithCpuReference) {
+    const SceneDesc s = test::lattice_pile("  floor: rough\n");
+    const int64_t steps = short_steps();
+    const SimState ref = short_run(s, BackendKind::Cpu, steps);
+    const SimState got = short_run(s, kind(), steps);
+    ASSERT_EQ(got.particles.size(), ref.particles.size());
+    EXPECT_EQ(got.particles.id, ref.particles.id);
+    EXPECT_EQ(got.particles.active, ref.particles.active);
+    const std::vector<Vec3> sites = rough_floor_sites(s);
+    ASSERT_GT(sites.size(), 20u);
+    std::size_t touching_floor = 0;  // grains resting on glued spheres
+    for (std::size_t i = 0; i < got.particles.size(); ++i) {
+        if (got.particles.id[i] >= static_cast<int64_t>(sites.size())) break;
+        EXPECT_EQ(got.particles.active[i], kFixedParticle);
+        EXPECT_EQ(0, std::memcmp(&got.particles.position[i], &sites[got.particles.id[i]], sizeof(Vec3)));
+    }
+    for (std::size_t i = 0; i < ref.particles.size(); ++i)
+        for (int64_t k = ref.rows.row_start[i]; k < ref.rows.row_start[i + 1]; ++k)
+            touching_floor += ref.particles.active[i] == kMovingParticle &&
+                              ref.rows.partner_id[k] < static_cast<int64_t>(sites.size()) &&
+                              norm(ref.particles.position[i] - sites[ref.rows.partner_id[k]]) < 1e-3;
+    if (steps >= 20000) {
+        EXPECT_GT(touching_floor, 20u);
+    }
+    const double dx = max_relative_difference(got.particles.position, ref.particles.position);
+    EXPECT_LE(dx, 1e-12) << "positions";
+    std::printf("%s vs cpu on the rough floor after %lld steps: positions %.3e (max relative), %zu grain-floor contacts\n",
+                backend_name(kind()), static_cast<long long>(steps), dx, touching_floor);
 }
 
 TEST_P(BackendTest, StoredStateContinuesBitForBit) {

@@ -194,3 +194,22 @@ TEST(Scene, StiffnessSofteningScalesEAndTheTimeStep) {
 }
 
 }  // namespace
+
+TEST(Scene, RoughFloorLiesOnAFlatBottomAndLeavesRoomForGivenParticles) {
+    const std::string rough = replace(kBase, "  orifice_diameter: 3 d", "  orifice_diameter: 3 d\n  floor: rough");
+    expect_error(replace(rough, "floor: rough", "floor: carpet"), 7, "'carpet' is not a floor");
+    expect_error(replace(rough, "floor: rough", "floor: rough\n  cone_angle: 60"), 7,
+                 "a rough floor lies on a flat bottom");
+    expect_error(replace(rough, "orifice_diameter: 3 d", "orifice_diameter: 7 d"), 7,
+                 "a ring at least two particle diameters wide");
+    // the glued spheres come on top of the grains: ids 0 .. F-1, then the count poured
+    const SceneDesc s = parse_scene(rough, "t");
+    EXPECT_TRUE(s.rough_floor);
+    EXPECT_GT(make_sim_params(s).capacity, s.count + 30);
+    EXPECT_EQ(make_sim_params(parse_scene(kBase, "t")).capacity, s.count);
+    const std::string given = replace(rough, "pour:\n  height: 25 d\n",
+                                      "pour:\n  mode: given\n  particles:\n"
+                                      "    - {position: [3 d, 0, 1.4 d]}\n");
+    expect_error(replace(given, "  count: 300\n", ""), 10, "overlaps a sphere of the rough floor");
+    EXPECT_NO_THROW(parse_scene(replace(replace(given, "  count: 300\n", ""), "1.4 d", "1.6 d"), "t"));
+}
