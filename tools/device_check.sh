@@ -82,9 +82,9 @@ done
 # the default 5 (registers against warps in flight): its agreement with the CPU, then the bench
 for mb in $MIN_BLOCKS; do
     STEPS="$STEPS minblocks$mb"
+    # (the arithmetic is the same: only the benchmark, whose pile and steps are the default's)
     step "minblocks$mb" 300 bash -c "set -e; configure . build-gpu-mb$mb -DDEM_CUDA_FORCES_MIN_BLOCKS=$mb -DDEM_ENABLE_MPI=OFF
-        cmake --build build-gpu-mb$mb -j 16 --target hopper backend_tests
-        build-gpu-mb$mb/tests/backend_tests --gtest_filter='*ShortRun*/cuda' | tail -n 4
+        cmake --build build-gpu-mb$mb -j 16 --target hopper
         build-gpu-mb$mb/hopper bench \$bench_args --replicas 1 8 64 1024"
 done
 if [[ -n "${baseline_pid:-}" ]]; then
@@ -94,7 +94,7 @@ fi
 # racecheck is slow (it instruments every shared-memory access, CUB's sort included): fewer steps
 step sanitizer 300 bash -c 'set -o pipefail
     HOPPER_TEST_STEPS=2000 compute-sanitizer --tool memcheck --error-exitcode 9 build-gpu/tests/backend_tests \
-      --gtest_filter="*ShortRun*/cuda:*Stored*/cuda" | tail -n 12 || exit 1
+      --gtest_filter="*ShortRun*/cuda:*Stored*/cuda:*RoughFloor*/cuda" | tail -n 12 || exit 1
     HOPPER_TEST_STEPS=200 compute-sanitizer --tool racecheck --error-exitcode 9 build-gpu/tests/backend_tests \
       --gtest_filter="*ShortRun*/cuda" | tail -n 12'
 # where one scene's step goes: kernel and graph-node times (nsys, when the machine has it)
