@@ -66,11 +66,12 @@ step study 300 bash -c 'build-gpu/hopper study input/studies/smoke.yaml --quiet 
 bench_args="--backend cuda --scene input/flat_D3.yaml --pile /tmp/flat_D3.pile.h5 --warmup 1000 --steps 2000"
 export bench_args
 # with the large single scenes: the 40,000-particle critical-angle hopper and a million-particle box
-# (the CPU rows on every core of the machine, not the two of the MPI steps)
+# (the CPU rows on every core of the machine, not the two of the MPI steps: nproc alone
+# would answer OMP_NUM_THREADS)
 # (LARGE="" leaves the large scenes out: their piles take minutes to settle on a fresh machine)
 LARGE=${LARGE-input/critical_theta77_N40k.yaml input/box_1M.yaml}
 export LARGE
-step bench 420 bash -c 'OMP_NUM_THREADS=$(nproc) build-gpu/hopper bench $bench_args --replicas 1 8 64 256 1024 \
+step bench 420 bash -c 'OMP_NUM_THREADS=$(nproc --all) build-gpu/hopper bench $bench_args --replicas 1 8 64 256 1024 \
     ${LARGE:+--large $LARGE}'
 # both GPU tables in each precision mode, from the same pile
 step precision 300 bash -c 'build-gpu/hopper bench $bench_args --replicas 64 1024 --precisions double mixed float'
