@@ -23,9 +23,9 @@ int info_command(const std::string& path) {
                "cone height {:.4g} m\n",
                s.funnel_diameter, s.funnel_diameter / s.diameter, s.orifice_diameter,
                s.orifice_diameter / s.diameter, s.cone_angle_deg, shape.cone_top_z);
-    if (s.rough_floor)
+    if (const std::size_t glued = rough_floor_sites(s).size(); glued > 0)
         fmt::print("  floor       rough: {} glued spheres of d on the bottom (ids 0 to {}), infinite mass\n",
-                   rough_floor_sites(s).size(), rough_floor_sites(s).size() - 1);
+                   glued, glued - 1);
     if (s.cylinder_wall_speed != 0)
         fmt::print("  wall motion the cylinder's surface slides {} at {:.4g} m/s\n",
                    s.cylinder_wall_speed > 0 ? "up" : "down", std::abs(s.cylinder_wall_speed));

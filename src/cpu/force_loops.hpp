@@ -11,9 +11,9 @@
 
 namespace hopper {
 
-/// Contact, wall and gravity forces on every moving particle (a glued one needs none): one loop iteration per particle
-/// over its own row (particle_forces), so no two iterations write the same memory and there
-/// are no atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
+/// Contact, wall and gravity forces on every moving particle (a glued one needs none): one
+/// loop iteration per particle over its own row (particle_forces), so no two iterations write
+/// the same memory and there are no atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
 template <class FS>
 void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
                     const uint8_t* owned = nullptr) {

@@ -16,9 +16,9 @@ std::vector<Vec3> rough_floor_sites(const SceneDesc& s) {
     const Real inner = s.orifice_diameter / 2 + r;                  // smallest: off the opening
     const Real row = d * std::sqrt(Real(3)) / 2;                    // hexagonal rows
     const int rows = static_cast<int>(std::ceil(outer / row));
+    const int cols = static_cast<int>(std::ceil(outer / d)) + 1;  // the half-shift included
     for (int j = -rows; j <= rows; ++j) {
         const Real y = j * row, shift = (j % 2 != 0) ? d / 2 : 0;
-        const int cols = static_cast<int>(std::ceil(outer / d)) + 1;
         for (int i = -cols; i <= cols; ++i) {
             const Real x = i * d + shift;
             const Real rho = std::hypot(x, y);
