@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The bulk checks of validation.md C on the GPU, after tools/device_build.sh (the device
-# tool runs it from the repository root; each run comes back packed in $OUT/bulk-<run>.tar.gz,
-# at most 8 files in all):
+# tool runs it from the repository root; the runs of each part come back packed in
+# $OUT/bulk-<part>.tar.gz.partNN, pieces of 15 MiB, since at most 8 files come back; join them
+# with `cat bulk-<part>.tar.gz.part* | tar -xz`):
 #   PARTS="repose-soft repose-stiff beverloo" bash tools/device_bulk.sh
 #   SILO=input/beverloo_40d.yaml OUTLETS="5 6 8 10" FRACTION=0.75 PARTS=beverloo bash tools/device_bulk.sh
 # repose-soft (V-16, the drained angle of repose, input/repose_D6.yaml): E x 0.01 with e = 0.8
@@ -31,8 +32,10 @@ run() {  # part, name, scene, time limit [s]
     timeout "$4" build-gpu/hopper run "$3" --backend cuda --out "$dir/$2.h5" --overwrite --quiet \
         --stage-snapshots > "$dir/$2.log" 2>&1
     echo "$2: rc=$? after $((SECONDS - t0)) s: $(grep -v '^warning' "$dir/$2.log" | tail -n 2 | tr '\n' ' ')" | tee -a "$log"
-    # one archive per run (each comes back if under 16 MiB), written as soon as the run ends
-    tar -czf "$OUT/bulk-$2.tar.gz" -C "$dir" "$2.h5" "$2.log"
+    # one archive per part, rewritten as soon as a run ends, in pieces that each come back
+    tar -czf "/tmp/bulk-$1.tar.gz" -C "$dir" .
+    rm -f "$OUT/bulk-$1.tar.gz.part"*
+    split -b 15M -d -a 2 "/tmp/bulk-$1.tar.gz" "$OUT/bulk-$1.tar.gz.part"
 }
 repose_variant() {  # seed, restitution, stiffness scale -> scene file
     local f="/tmp/repose_s$1_e$2_E$3.yaml"
