@@ -193,3 +193,28 @@ def load(paths, prefix_only=True):
         censored[k] = np.array([s for c, s in kept if c], dtype=np.int64)
         sizes[k] = np.array([s for c, s in kept if not c], dtype=np.int64)
     return configs, sizes, censored
+
+
+def load_by_replica(paths):
+    """Per configuration, each replica's row: {configuration: {(seed, replica): (censored,
+    size)}}, for comparing two studies replica by replica (the same seed and replica index
+    give the same pour and opening)."""
+    by_replica = defaultdict(dict)
+    for path in paths:
+        with h5py.File(path, "r") as f:
+            for r in f["results"][...]:
+                by_replica[int(r["configuration"])][(int(r["seed"]), int(r["replica"]))] = (
+                    bool(r["censored"]), int(r["avalanche_size"]))
+    return by_replica
+
+
+def paired_difference(reference, other):
+    """Replica by replica (dicts of load_by_replica), over the replicas both hold and both
+    clogged: (pairs, how many have the same size, larger here, smaller here, the mean
+    difference other - reference, its standard error)."""
+    common = [key for key in reference if key in other
+              and not reference[key][0] and not other[key][0]]
+    diff = np.array([other[key][1] - reference[key][1] for key in common], dtype=float)
+    mean, error = mean_and_error(diff) if len(diff) else (float("nan"), float("nan"))
+    return (len(diff), int(np.sum(diff == 0)), int(np.sum(diff > 0)), int(np.sum(diff < 0)),
+            mean, error)

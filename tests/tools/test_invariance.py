@@ -54,3 +54,21 @@ with open(table) as f:
 assert [r["verdict"] for r in got] == ["reference", "agrees", "differs"], got
 assert got[0]["configuration"].startswith("synthetic_reference.h5") and got[0]["label"] == "reference study", got[0]
 print("the reference from another file: the same verdicts")
+
+# --paired: a variant that repeats the reference replica by replica, except that every fourth
+# replica's avalanche is 5 grains longer (as a longer clog window would make it), and one
+# replica that is censored there; the pairs skip the censored replicas of either side
+paired_rows = []
+for k, s, r in [(row[0], row[3], row[2]) for row in rows if row[0] == 0 and row[5] == 0]:
+    paired_rows.append((1, 1, r, s + 5 * (r % 4 == 0), 0.1, 0, 1))
+paired_rows[1] = (1, 1, 1, 10 ** 6, -1.0, 1, 3)  # replica 1 censored here
+variant = os.path.join(work, "synthetic_paired.h5")
+synthetic_results.write(variant, [configs[1]], paired_rows, lambda c: "longer window")
+out = subprocess.run([tool, variant, "--reference-file", ref_path, "--paired"], check=True,
+                     capture_output=True, text=True).stdout
+print(out)
+paired = [line for line in out.splitlines() if line.startswith("| 1 | ")][-1].split("|")
+pairs, same, larger, smaller = (int(x) for x in paired[2:6])
+assert (pairs, larger, smaller) == (1999, 500, 0) and same == 1499, paired
+assert abs(float(paired[6].split("+-")[0]) - 5 * 500 / 1999) < 1e-2, paired
+print("--paired: 1999 pairs, the 500 longer avalanches found, mean difference 5 x 500 / 1999")
