@@ -77,6 +77,7 @@ if(DEBIAN_PYTHON3)
   hopper_tool_test(tools_invariance_tells_same_from_shifted invariance)  # same vs shifted law
   hopper_tool_test(tools_repose_recovers_crater_angles repose)
   hopper_tool_test(tools_beverloo_recovers_known_law beverloo)  # phi, C, k, the exponent
+  hopper_tool_test(tools_trim_run_keeps_what_the_tools_read trim_run)
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
            COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py

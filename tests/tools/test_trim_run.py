@@ -1,0 +1,48 @@
+"""tools/trim_run on a synthetic run file: the result rows, the discharge curve and the scene
+attributes are copied unchanged; of the snapshots (the loose pour, two before the opening, two
+after) only the last one before the opening and the last one are kept, with their ids,
+positions and radii equal to the originals and no velocities.
+
+    test_trim_run.py TRIM_RUN WORKDIR
+"""
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+tool, work = sys.argv[1:3]
+os.makedirs(work, exist_ok=True)
+src, dst = os.path.join(work, "run.h5"), os.path.join(work, "trimmed.h5")
+rng = np.random.default_rng(3)
+row = np.array([(0.1, 0.2, 7)], dtype=[("pour_time", "f8"), ("settle_time", "f8"), ("steps", "i8")])
+times = {"000000000010": 0.01, "000000000200": 0.2, "000000000300": 0.3, "000000000400": 0.4,
+         "000000000900": 0.9}  # the opening is at 0.1 + 0.2 = 0.3 s
+with h5py.File(src, "w") as f:
+    f.attrs["scene_text"] = "particles: {count: 5}"
+    f["results"] = row
+    f["discharge/time"] = np.linspace(0, 1, 11)
+    f["discharge/exits"] = np.arange(11)
+    for name, t in times.items():
+        g = f.create_group(f"snapshots/{name}")
+        g.attrs["time"] = t
+        g["id"] = np.arange(5)
+        for field in ("position", "velocity", "angular_velocity"):
+            g[field] = rng.normal(size=(5, 3))
+        g["radius"] = rng.uniform(size=5)
+
+subprocess.run([tool, src, dst], check=True)
+with h5py.File(src, "r") as f, h5py.File(dst, "r") as g:
+    assert g.attrs["scene_text"] == f.attrs["scene_text"]
+    assert np.array_equal(g["results"][...], f["results"][...])
+    for name in ("time", "exits"):
+        assert np.array_equal(g["discharge"][name][...], f["discharge"][name][...])
+    assert sorted(g["snapshots"]) == ["000000000300", "000000000900"], list(g["snapshots"])
+    for name in g["snapshots"]:
+        kept, original = g["snapshots"][name], f["snapshots"][name]
+        assert sorted(kept) == ["id", "position", "radius"], list(kept)
+        assert kept.attrs["time"] == original.attrs["time"]
+        for field in kept:
+            assert np.array_equal(kept[field][...], original[field][...]), field
+print("rows, curve and scene copied; the settled bed at the opening and the last snapshot kept")
