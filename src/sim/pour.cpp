@@ -128,7 +128,7 @@ int64_t Pourer::insert_lattice(ParticleStore& store) {
         for (int iy = -half; iy <= half && !done(); ++iy)
             for (int ix = -half; ix <= half && !done(); ++ix) {
                 const Vec3 site{ix * a, iy * a, z};
-                if (!m_shape.contains(site, margin) || site.z < bottom) continue;
+                if (!m_shape.contains(site, margin)) continue;  // z >= bottom by the loop
                 const Uniform4 u = random_uniform4(m_scene.seed, m_replica, grain(),
                                                    RngPurpose::InsertPosition, 0);
                 const Vec3 x = site + Vec3{jitter * (2 * u.u[0] - 1), jitter * (2 * u.u[1] - 1),
