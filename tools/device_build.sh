@@ -16,7 +16,9 @@ if [[ -f prebuilt/DIGEST && "$(cat prebuilt/DIGEST)" == "$(bash tools/source_dig
         echo "using the prebuilt binaries (digest $(cat prebuilt/DIGEST))"
         exit 0
     fi
-    echo "the prebuilt hopper does not run here; building"
+    echo "the prebuilt hopper does not run here; building. Why:"
+    build-gpu/hopper --help 2>&1 | head -n 3
+    ldd build-gpu/hopper | grep "not found"
     rm -f build-gpu/hopper build-gpu/tests/backend_tests  # newer than the sources: ninja would keep them
 fi
 { cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF &&
