@@ -215,6 +215,6 @@ def paired_difference(reference, other):
     common = [key for key in reference if key in other
               and not reference[key][0] and not other[key][0]]
     diff = np.array([other[key][1] - reference[key][1] for key in common], dtype=float)
-    mean, error = mean_and_error(diff) if len(diff) else (float("nan"), float("nan"))
+    mean, error = mean_and_error(diff)
     return (len(diff), int(np.sum(diff == 0)), int(np.sum(diff > 0)), int(np.sum(diff < 0)),
             mean, error)

@@ -59,8 +59,9 @@ print("the reference from another file: the same verdicts")
 # replica's avalanche is 5 grains longer (as a longer clog window would make it), and one
 # replica that is censored there; the pairs skip the censored replicas of either side
 paired_rows = []
-for k, s, r in [(row[0], row[3], row[2]) for row in rows if row[0] == 0 and row[5] == 0]:
-    paired_rows.append((1, 1, r, s + 5 * (r % 4 == 0), 0.1, 0, 1))
+for config, _, r, s, _, censored, _ in rows:
+    if config == 0 and not censored:
+        paired_rows.append((1, 1, r, s + 5 * (r % 4 == 0), 0.1, 0, 1))
 paired_rows[1] = (1, 1, 1, 10 ** 6, -1.0, 1, 3)  # replica 1 censored here
 variant = os.path.join(work, "synthetic_paired.h5")
 synthetic_results.write(variant, [configs[1]], paired_rows, lambda c: "longer window")
