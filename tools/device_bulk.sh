@@ -13,7 +13,9 @@
 #   FRACTION (default 0.95) N / W with W the Beverloo rate (C = 0.58, k = 1.5, phi = 0.6), past
 #   the 70 % of the mass the fit needs; 0.75 saves a fifth of the steps.
 # Each run keeps only its stage snapshots (--stage-snapshots) and its discharge curve; then
-# `tools/repose` and `tools/beverloo` read them here.
+# `tools/repose` and `tools/beverloo` read them here. WALL_MAX caps each run's wall time [s]
+# (below the device tool's limit, so the archive is still made), and CHECKPOINT_EVERY (steps)
+# writes <run>.checkpoint.h5 beside it, for `hopper run --restart` when a run is cut short.
 set -uo pipefail
 export LD_LIBRARY_PATH="$PWD/prebuilt/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"  # prebuilt binaries
 OUT=${OUT:-device-out}
@@ -22,6 +24,8 @@ SEEDS=${SEEDS:-5}
 OUTLETS=${OUTLETS:-10 8 7 6}
 SILO=${SILO:-input/beverloo.yaml}
 FRACTION=${FRACTION:-0.95}
+WALL_MAX=${WALL_MAX:-100000}
+checkpoint=(); [[ -n "${CHECKPOINT_EVERY:-}" ]] && checkpoint=(--checkpoint-every "$CHECKPOINT_EVERY")
 mkdir -p "$OUT"
 log="$OUT/bulk.log"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$log"
@@ -29,8 +33,8 @@ run() {  # part, name, scene, time limit [s]
     local t0=$SECONDS dir="/tmp/bulk/$1"
     mkdir -p "$dir"
     sed -i 's/^  snapshot_every: .*/  snapshot_every: 0/' "$3"  # the stage snapshots alone
-    timeout "$4" build-gpu/hopper run "$3" --backend cuda --out "$dir/$2.h5" --overwrite --quiet \
-        --stage-snapshots > "$dir/$2.log" 2>&1
+    timeout "$(( $4 < WALL_MAX ? $4 : WALL_MAX ))" build-gpu/hopper run "$3" --backend cuda \
+        --out "$dir/$2.h5" --overwrite --quiet --stage-snapshots "${checkpoint[@]}" > "$dir/$2.log" 2>&1
     echo "$2: rc=$? after $((SECONDS - t0)) s: $(grep -v '^warning' "$dir/$2.log" | tail -n 2 | tr '\n' ' ')" | tee -a "$log"
     # one archive per part, rewritten as soon as a run ends, in pieces that each come back
     tar -czf "/tmp/bulk-$1.tar.gz" -C "$dir" .
