@@ -15,7 +15,8 @@
 # Each run keeps only its stage snapshots (--stage-snapshots) and its discharge curve; then
 # `tools/repose` and `tools/beverloo` read them here. WALL_MAX caps each run's wall time [s]
 # (below the device tool's limit, so the archive is still made), and CHECKPOINT_EVERY (steps)
-# writes <run>.checkpoint.h5 beside it, for `hopper run --restart` when a run is cut short.
+# writes <run>.checkpoint.h5 beside it and remakes the archive every minute, so a call cut
+# short still brings back what `hopper run --restart` needs.
 set -uo pipefail
 export LD_LIBRARY_PATH="$PWD/prebuilt/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"  # prebuilt binaries
 OUT=${OUT:-device-out}
@@ -29,17 +30,29 @@ checkpoint=(); [[ -n "${CHECKPOINT_EVERY:-}" ]] && checkpoint=(--checkpoint-ever
 mkdir -p "$OUT"
 log="$OUT/bulk.log"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$log"
+pack() {  # part: its runs in one archive, in pieces that each come back (at most 8 files)
+    tar -czf "/tmp/bulk-$1.tar.gz" -C "/tmp/bulk/$1" --exclude='*.tmp' .
+    rm -rf "/tmp/pieces-$1" && mkdir -p "/tmp/pieces-$1"
+    split -b 15M -d -a 2 "/tmp/bulk-$1.tar.gz" "/tmp/pieces-$1/bulk-$1.tar.gz.part"
+    rm -f "$OUT/bulk-$1.tar.gz.part"* && mv "/tmp/pieces-$1"/* "$OUT/"
+}
 run() {  # part, name, scene, time limit [s]
     local t0=$SECONDS dir="/tmp/bulk/$1"
     mkdir -p "$dir"
     sed -i 's/^  snapshot_every: .*/  snapshot_every: 0/' "$3"  # the stage snapshots alone
     timeout "$(( $4 < WALL_MAX ? $4 : WALL_MAX ))" build-gpu/hopper run "$3" --backend cuda \
-        --out "$dir/$2.h5" --overwrite --quiet --stage-snapshots "${checkpoint[@]}" > "$dir/$2.log" 2>&1
+        --out "$dir/$2.h5" --overwrite --quiet --stage-snapshots "${checkpoint[@]}" > "$dir/$2.log" 2>&1 &
+    local pid=$!
+    # with checkpoints, the archive is also made every minute: a call cut short by the device
+    # tool still brings back the last checkpoint and the results so far, for --restart
+    local waited=0
+    while kill -0 "$pid" 2> /dev/null; do
+        sleep 1
+        (( ++waited % 60 == 0 )) && [[ -n "${CHECKPOINT_EVERY:-}" ]] && pack "$1"
+    done
+    wait "$pid"
     echo "$2: rc=$? after $((SECONDS - t0)) s: $(grep -v '^warning' "$dir/$2.log" | tail -n 2 | tr '\n' ' ')" | tee -a "$log"
-    # one archive per part, rewritten as soon as a run ends, in pieces that each come back
-    tar -czf "/tmp/bulk-$1.tar.gz" -C "$dir" .
-    rm -f "$OUT/bulk-$1.tar.gz.part"*
-    split -b 15M -d -a 2 "/tmp/bulk-$1.tar.gz" "$OUT/bulk-$1.tar.gz.part"
+    pack "$1"  # rewritten as soon as a run ends
 }
 repose_variant() {  # seed, restitution, stiffness scale -> scene file
     local f="/tmp/repose_s$1_e$2_E$3.yaml"
