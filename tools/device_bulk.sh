@@ -16,7 +16,8 @@
 # `tools/repose` and `tools/beverloo` read them here. WALL_MAX caps each run's wall time [s]
 # (below the device tool's limit, so the archive is still made), and CHECKPOINT_EVERY (steps)
 # writes <run>.checkpoint.h5 beside it and remakes the archive every minute, so a call cut
-# short still brings back what `hopper run --restart` needs.
+# short still brings back what `hopper run --restart` needs: unpack it into a folder, carry
+# that, and name it in RESUME to continue each run it holds a checkpoint of.
 set -uo pipefail
 export LD_LIBRARY_PATH="$PWD/prebuilt/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"  # prebuilt binaries
 OUT=${OUT:-device-out}
@@ -40,8 +41,14 @@ run() {  # part, name, scene, time limit [s]
     local t0=$SECONDS dir="/tmp/bulk/$1"
     mkdir -p "$dir"
     sed -i 's/^  snapshot_every: .*/  snapshot_every: 0/' "$3"  # the stage snapshots alone
+    local start=(--overwrite)  # a fresh run, or the continuation of one cut short (RESUME)
+    if [[ -n "${RESUME:-}" && -f "$RESUME/$2.checkpoint.h5" ]]; then
+        cp "$RESUME/$2.h5" "$RESUME/$2.checkpoint.h5" "$dir/"
+        cp "$dir/$2.checkpoint.h5" "/tmp/$2.restart.h5"  # the run rewrites its checkpoint
+        start=(--restart "/tmp/$2.restart.h5")
+    fi
     timeout "$(( $4 < WALL_MAX ? $4 : WALL_MAX ))" build-gpu/hopper run "$3" --backend cuda \
-        --out "$dir/$2.h5" --overwrite --quiet --stage-snapshots "${checkpoint[@]}" > "$dir/$2.log" 2>&1 &
+        --out "$dir/$2.h5" "${start[@]}" --quiet --stage-snapshots "${checkpoint[@]}" > "$dir/$2.log" 2>&1 &
     local pid=$!
     # with checkpoints, the archive is also made every minute: a call cut short by the device
     # tool still brings back the last checkpoint and the results so far, for --restart

@@ -116,6 +116,13 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
     return kExitOk;
 }
 
+/// The discharge curve a restarted run continues: its checkpoint's (empty for a fresh run).
+DischargeCurve restarted_curve(const RunOptions& o) {
+    if (o.restart.empty()) return {};
+    const H5Handle f = h5_open_file(o.restart, false);
+    return DischargeCurve::read(f);
+}
+
 /// One replica over several MPI ranks: slabs along the funnel axis (or the METIS map), the
 /// decomposed backend (CPU, or one GPU per rank); rank 0 writes the row and the progress line
 /// (from totals over the ranks).
@@ -147,7 +154,7 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         snapshots = std::make_unique<SnapshotWriter>(*results);
     }
     ProgressLine progress(scene, !o.quiet && writer);
-    DischargeCurve curve;
+    DischargeCurve curve = restarted_curve(o);
     StageSnapshots stage_snapshots(o.stage_snapshots);
     RunHooks hooks;
     // snapshots and checkpoints hold the whole scene in id order, gathered to rank 0: the
@@ -164,7 +171,7 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         SimState mine;
         b.store(mine);
         const SimState all = gather_state(comm, mine);
-        if (writer) write_checkpoint(checkpoint_path, scene, s, all);
+        if (writer) write_checkpoint(checkpoint_path, scene, s, all, &curve);
     };
     hooks.on_check = [&](const StageState& s, const Observation& local) {
         Observation total = local;  // every rank calls this at the same step
@@ -248,7 +255,7 @@ int run_command(const RunOptions& o) {
     SnapshotWriter snapshots(results);
     ProgressLine progress(scene, !o.quiet);
 
-    DischargeCurve curve;
+    DischargeCurve curve = restarted_curve(o);
     StageSnapshots stage_snapshots(o.stage_snapshots);
     RunHooks hooks;
     hooks.on_check = [&](const StageState& s, const Observation& obs) {
@@ -266,7 +273,7 @@ int run_command(const RunOptions& o) {
         if (o.checkpoint_every <= 0 || s.counters.step % o.checkpoint_every != 0) return;
         SimState state;
         b.store(state);
-        write_checkpoint(checkpoint_path, scene, s, state);
+        write_checkpoint(checkpoint_path, scene, s, state, &curve);
     };
     ReplicaResult r;
     try {

@@ -89,13 +89,14 @@ ReplicaSnapshot read_replica_snapshot(hid_t f, const std::string& where) {
 }
 
 void write_checkpoint(const std::string& path, const SceneDesc& scene, const StageState& s,
-                      const SimState& state) {
+                      const SimState& state, const DischargeCurve* curve) {
     const std::string tmp = path + ".tmp";
     {
         H5Handle f = h5_create_file(tmp);
         h5_write_attribute(f, "format", kCheckpointFormat);
         h5_write_string_attribute(f, "scene_text", scene.text);
         write_replica_snapshot(f, ReplicaSnapshot{s, state});
+        if (curve) curve->write(f);
     }
     std::filesystem::rename(tmp, path);
 }

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "io/discharge_curve.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
 #include "sim/pool_image.hpp"
@@ -15,8 +16,9 @@ namespace hopper {
 /// with their tangential histories keyed by partner id, the wall histories, the stage state
 /// and counters, and the scene text (the seed, the RNG key, is part of it). It is written to
 /// a temporary file and renamed, so a crash never leaves a half-written checkpoint behind.
+/// A single run's discharge curve so far goes with it (DischargeCurve::read gets it back).
 void write_checkpoint(const std::string& path, const SceneDesc& scene, const StageState& stage,
-                      const SimState& state);
+                      const SimState& state, const DischargeCurve* curve = nullptr);
 
 using Checkpoint = ReplicaSnapshot;
 

@@ -1,5 +1,7 @@
 #include "io/discharge_curve.hpp"
 
+#include "core/error.hpp"
+
 namespace hopper {
 
 void DischargeCurve::record(const StageState& s, double dt) {
@@ -18,6 +20,17 @@ void DischargeCurve::write(hid_t file) const {
     h5_write_string_attribute(g, "description",
                               "particles counted out (exits) against the time since the orifice "
                               "opened (time, s), at every stage check");
+}
+
+DischargeCurve DischargeCurve::read(hid_t file) {
+    DischargeCurve c;
+    if (!h5_exists(file, "discharge")) return c;
+    H5Handle g(H5Gopen2(file, "discharge", H5P_DEFAULT), "discharge");
+    c.m_time = h5_read_doubles(g, "time");
+    c.m_exits = h5_read_ints(g, "exits");
+    if (c.m_time.size() != c.m_exits.size())
+        throw RunError("the discharge curve is damaged: time and exits differ in length");
+    return c;
 }
 
 }  // namespace hopper

@@ -9,12 +9,14 @@ namespace hopper {
 
 /// The particles counted out against the time since the orifice opened, at every stage check
 /// of the discharge: the flow rate W(t) of a single run (Beverloo's law, validation.md V-17).
-/// Written to the results file as /discharge/time [s] and /discharge/exits; a run restarted
-/// during its discharge records from the restart on.
+/// Written to the results file as /discharge/time [s] and /discharge/exits, and into every
+/// checkpoint, so a run restarted during its discharge continues the whole curve.
 class DischargeCurve {
 public:
     void record(const StageState& s, double dt);
     void write(hid_t file) const;
+    /// The curve written under `file` (a checkpoint's); empty when it has none.
+    static DischargeCurve read(hid_t file);
     bool empty() const { return m_time.empty(); }
 
 private:

@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -188,6 +189,19 @@ TEST(Cli, RestartFromTheCheckpointGivesTheSameRow) {
     EXPECT_EQ(ra[0].avalanche_size, rb[0].avalanche_size);
     EXPECT_EQ(ra[0].clog_time, rb[0].clog_time);
     EXPECT_EQ(ra[0].steps, rb[0].steps);
+    // the checkpoint was written during the discharge; the restarted run's curve is the whole one
+    const auto curve = [](const fs::path& file) {
+        const H5Handle f = h5_open_file(file.string(), false);
+        const H5Handle g = h5_open_or_create_group(f, "discharge");
+        return std::pair{h5_read_doubles(g, "time"), h5_read_ints(g, "exits")};
+    };
+    const auto [t_ck, exits_ck] = curve(ck);
+    const auto [t_full, exits_full] = curve(full);
+    const auto [t_part, exits_part] = curve(part);
+    ASSERT_GT(t_ck.size(), 2u);
+    EXPECT_LT(t_ck.size(), t_full.size());
+    EXPECT_EQ(t_part, t_full);
+    EXPECT_EQ(exits_part, exits_full);
     const Output wrong = run_hopper("run " HOPPER_SOURCE_DIR "/input/small_hopper.yaml --quiet --restart " + ck.string());
     EXPECT_EQ(wrong.code, kExitRunError);
     EXPECT_NE(wrong.text.find("different scene"), std::string::npos) << wrong.text;
