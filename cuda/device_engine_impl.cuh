@@ -1092,8 +1092,8 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows,
         }
     }
     for (int64_t id = 0; id < n; ++id) {
-        if (index_of[id] < 0) continue;  // not stored above
         const int64_t q = at[id];
+        if (state[q] != kActive && state[q] != kFixed) continue;
         for (int e = 0; e < count[q]; ++e) {
             const int64_t pq = partner[e * n + q] - base;
             const int64_t pid = id_at[pq];
