@@ -43,9 +43,8 @@ run() {  # part, name, scene, time limit [s]
     sed -i 's/^  snapshot_every: .*/  snapshot_every: 0/' "$3"  # the stage snapshots alone
     local start=(--overwrite)  # a fresh run, or the continuation of one cut short (RESUME)
     if [[ -n "${RESUME:-}" && -f "$RESUME/$2.checkpoint.h5" ]]; then
-        cp "$RESUME/$2.h5" "$RESUME/$2.checkpoint.h5" "$dir/"
-        cp "$dir/$2.checkpoint.h5" "/tmp/$2.restart.h5"  # the run rewrites its checkpoint
-        start=(--restart "/tmp/$2.restart.h5")
+        cp "$RESUME/$2.h5" "$RESUME/$2.checkpoint.h5" "$dir/"  # the archive holds both from the start
+        start=(--restart "$RESUME/$2.checkpoint.h5")
     fi
     timeout "$(( $4 < WALL_MAX ? $4 : WALL_MAX ))" build-gpu/hopper run "$3" --backend cuda \
         --out "$dir/$2.h5" "${start[@]}" --quiet --stage-snapshots "${checkpoint[@]}" > "$dir/$2.log" 2>&1 &
