@@ -116,11 +116,16 @@ int run_replicas(const RunOptions& o, const SceneDesc& scene, const Features& fe
     return kExitOk;
 }
 
-/// The discharge curve a restarted run continues: its checkpoint's (empty for a fresh run).
-DischargeCurve restarted_curve(const RunOptions& o) {
-    if (o.restart.empty()) return {};
-    const H5Handle f = h5_open_file(o.restart, false);
-    return DischargeCurve::read(f);
+/// A restarted run (--restart) takes its state, stage and discharge curve so far from the
+/// checkpoint; a fresh run leaves `curve` empty. `report` prints where it continues.
+void restore_checkpoint(const RunOptions& o, const SceneDesc& scene, ReplicaRun& replica,
+                        DischargeCurve& curve, bool report) {
+    if (o.restart.empty()) return;
+    const Checkpoint ck = read_checkpoint(o.restart, scene, &curve);
+    replica.restore(ck.stage, ck.state);
+    if (report)
+        fmt::print(stderr, "restarted from {} at step {} ({} stage)\n", o.restart,
+                   ck.stage.counters.step, stage_name(ck.stage.stage));
 }
 
 /// One replica over several MPI ranks: slabs along the funnel axis (or the METIS map), the
@@ -139,13 +144,8 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
                        make_decomposed_backend(kind, features, params, comm, map,
                                                static_cast<int>(scene.rebalance_every)),
                        0, comm);
-    if (!o.restart.empty()) {  // every rank reads the whole state; each keeps what it owns
-        const Checkpoint ck = read_checkpoint(o.restart, scene);
-        replica.restore(ck.stage, ck.state);
-        if (comm.rank() == 0)
-            fmt::print(stderr, "restarted from {} at step {} ({} stage)\n", o.restart,
-                       ck.stage.counters.step, stage_name(ck.stage.stage));
-    }
+    DischargeCurve curve;  // every rank reads the whole state; each keeps what it owns
+    restore_checkpoint(o, scene, replica, curve, /*report=*/comm.rank() == 0);
     const bool writer = comm.rank() == 0;
     std::unique_ptr<ResultsFile> results;
     std::unique_ptr<SnapshotWriter> snapshots;
@@ -154,7 +154,6 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         snapshots = std::make_unique<SnapshotWriter>(*results);
     }
     ProgressLine progress(scene, !o.quiet && writer);
-    DischargeCurve curve = restarted_curve(o);
     StageSnapshots stage_snapshots(o.stage_snapshots);
     RunHooks hooks;
     // snapshots and checkpoints hold the whole scene in id order, gathered to rank 0: the
@@ -245,17 +244,12 @@ int run_command(const RunOptions& o) {
     if (comm.size() > 1)
         return run_decomposed(o, scene, features, params, kind, out, checkpoint_path, comm);
     ReplicaRun replica(scene, make_backend(kind, features, params));
-    if (!o.restart.empty()) {
-        const Checkpoint ck = read_checkpoint(o.restart, scene);
-        replica.restore(ck.stage, ck.state);
-        fmt::print(stderr, "restarted from {} at step {} ({} stage)\n", o.restart,
-                   ck.stage.counters.step, stage_name(ck.stage.stage));
-    }
+    DischargeCurve curve;
+    restore_checkpoint(o, scene, replica, curve, /*report=*/true);
     ResultsFile results(out, scene, features, /*reopen=*/!o.restart.empty());
     SnapshotWriter snapshots(results);
     ProgressLine progress(scene, !o.quiet);
 
-    DischargeCurve curve = restarted_curve(o);
     StageSnapshots stage_snapshots(o.stage_snapshots);
     RunHooks hooks;
     hooks.on_check = [&](const StageState& s, const Observation& obs) {

@@ -101,7 +101,7 @@ void write_checkpoint(const std::string& path, const SceneDesc& scene, const Sta
     std::filesystem::rename(tmp, path);
 }
 
-Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene) {
+Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene, DischargeCurve* curve) {
     if (!std::filesystem::exists(path)) throw RunError("checkpoint " + path + " does not exist");
     H5Handle f = h5_open_file(path, false);
     if (h5_read_int_attribute(f, "format") != kCheckpointFormat)
@@ -109,6 +109,7 @@ Checkpoint read_checkpoint(const std::string& path, const SceneDesc& scene) {
     if (h5_read_string_attribute(f, "scene_text") != scene.text)
         throw RunError(path + " is a checkpoint of a different scene (the scene text differs); "
                               "restart with the scene file it was written for");
+    if (curve) *curve = DischargeCurve::read(f);
     return read_replica_snapshot(f, path);
 }
 
