@@ -35,7 +35,14 @@ pack() {  # part: its runs in one archive, in pieces that each come back (at mos
     tar -czf "/tmp/bulk-$1.tar.gz" -C "/tmp/bulk/$1" --exclude='*.tmp' .
     rm -rf "/tmp/pieces-$1" && mkdir -p "/tmp/pieces-$1"
     split -b 15M -d -a 2 "/tmp/bulk-$1.tar.gz" "/tmp/pieces-$1/bulk-$1.tar.gz.part"
-    rm -f "$OUT/bulk-$1.tar.gz.part"* && mv "/tmp/pieces-$1"/* "$OUT/"
+    # each piece replaces its namesake at once (mv is atomic): a call cut short mid-pack still
+    # brings back a whole archive when it is one piece (the old rm-then-mv could leave none);
+    # then the old archive's extra pieces go
+    local piece keep=" "
+    for piece in "/tmp/pieces-$1"/*; do keep+="$(basename "$piece") "; mv "$piece" "$OUT/"; done
+    for piece in "$OUT/bulk-$1.tar.gz.part"*; do
+        [[ "$keep" == *" $(basename "$piece") "* ]] || rm -f "$piece"
+    done
 }
 run() {  # part, name, scene, time limit [s]
     local t0=$SECONDS dir="/tmp/bulk/$1"
