@@ -144,7 +144,8 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
                        make_decomposed_backend(kind, features, params, comm, map,
                                                static_cast<int>(scene.rebalance_every)),
                        0, comm);
-    DischargeCurve curve;  // every rank reads the whole state; each keeps what it owns
+    DischargeCurve curve;
+    // every rank reads the whole checkpoint; each keeps the particles it owns
     restore_checkpoint(o, scene, replica, curve, /*report=*/comm.rank() == 0);
     const bool writer = comm.rank() == 0;
     std::unique_ptr<ResultsFile> results;
