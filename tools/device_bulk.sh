@@ -33,13 +33,14 @@ log="$OUT/bulk.log"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$log"
 pack() {  # part: its runs in one archive, in pieces that each come back (at most 8 files)
     tar -czf "/tmp/bulk-$1.tar.gz" -C "/tmp/bulk/$1" --exclude='*.tmp' .
-    rm -rf "/tmp/pieces-$1" && mkdir -p "/tmp/pieces-$1"
-    split -b 15M -d -a 2 "/tmp/bulk-$1.tar.gz" "/tmp/pieces-$1/bulk-$1.tar.gz.part"
-    # each piece replaces its namesake at once (mv is atomic): a call cut short mid-pack still
-    # brings back a whole archive when it is one piece (the old rm-then-mv could leave none);
-    # then the old archive's extra pieces go
-    local piece keep=" "
-    for piece in "/tmp/pieces-$1"/*; do keep+="$(basename "$piece") "; mv "$piece" "$OUT/"; done
+    # the pieces are cut inside $OUT, so that each mv below is a rename on one file system
+    # (atomic; from /tmp, possibly another file system, mv copies): a call cut short mid-pack
+    # still brings back a whole archive when it is one piece; then the old extra pieces go
+    local staging="$OUT/.pieces-$1" piece keep=" "
+    rm -rf "$staging" && mkdir -p "$staging"
+    split -b 15M -d -a 2 "/tmp/bulk-$1.tar.gz" "$staging/bulk-$1.tar.gz.part"
+    for piece in "$staging"/*; do keep+="$(basename "$piece") "; mv "$piece" "$OUT/"; done
+    rmdir "$staging"
     for piece in "$OUT/bulk-$1.tar.gz.part"*; do
         [[ "$keep" == *" $(basename "$piece") "* ]] || rm -f "$piece"
     done
