@@ -420,6 +420,24 @@ __global__ void stage_check(V d) {
     if (st.stage.stage == Stage::Done) st.running = 0;
 }
 
+/// Opening the baffle: the baffle contacts of one slot's particles lose their histories
+/// (drop_baffle_history, as on the CPU). With only_slot < 0: those of every device-driven slot
+/// whose stage check has just opened it (at the check of its open_step).
+template <class FS, class V>
+__global__ void drop_baffle_histories(V d, int only_slot) {
+    const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
+    if (i >= d.total) return;
+    const int64_t slot = i / d.n;
+    if (only_slot >= 0) {
+        if (slot != only_slot) return;
+    } else {
+        const SlotStatus& st = d.status[slot];
+        if (!st.device_stages || st.stage.baffle_closed || st.stage.open_step != st.stage.counters.step) return;
+    }
+    const ParticleView p{d.x, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+    drop_baffle_history<FS>(d.config[slot].funnel, p, i, WallHistoryView{d.wall + i, d.total});
+}
+
 }  // namespace kernels
 
 // ---------------------------------------------------------------------------------------------
@@ -666,6 +684,7 @@ void DeviceEngine<FS>::launch_check_kernels() {
     const DeviceView d = view();
     kernels::observe<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d);
     kernels::stage_check<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d);
+    if constexpr (FS::kFriction) kernels::drop_baffle_histories<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d, -1);
 }
 
 template <class FS>
@@ -1111,7 +1130,8 @@ template <class FS>
 void DeviceEngine<FS>::set_baffle(int slot, bool closed) {
     patch_status(slot, offsetof(SlotStatus, stage) + offsetof(StageState, baffle_closed), closed);
     if (!closed && FS::kFriction) {
-        m_wall.fill_zero(m_n, kWallBaffle * m_total + slot * m_n, m_stream);
+        kernels::drop_baffle_histories<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(view(), slot);
+        HOPPER_CUDA_LAUNCHED();
         synchronize();
     }
 }

@@ -30,11 +30,7 @@ public:
     void store(SimState& state) const override { state = m_state; }
 
     void set_baffle(bool closed) override {
-        if (m_baffle_closed && !closed && FS::kFriction) {
-            auto& h = m_state.particles.wall_history;
-            for (std::size_t i = 0; i < m_state.particles.size(); ++i)
-                h[i * kWallSlots + kWallBaffle] = Vec3{};
-        }
+        if (m_baffle_closed && !closed) drop_baffle_histories<FS>(m_params, m_state.particles);
         m_baffle_closed = closed;
     }
 

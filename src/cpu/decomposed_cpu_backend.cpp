@@ -85,10 +85,9 @@ public:
         return observe_particles<FS>(m_params, s.p, s.rows, m_baffle_closed, s.owned.data());
     }
 
-    /// Opening the baffle drops its wall histories.
+    /// Opening the baffle drops its contacts' histories.
     void set_baffle(LocalState& s, bool closed) {
-        if (m_baffle_closed && !closed && FS::kFriction)
-            for (std::size_t i = 0; i < s.p.size(); ++i) s.p.wall_history[i * kWallSlots + kWallBaffle] = Vec3{};
+        if (m_baffle_closed && !closed) drop_baffle_histories<FS>(m_params, s.p);
         m_baffle_closed = closed;
     }
 

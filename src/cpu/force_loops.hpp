@@ -35,6 +35,16 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
     }
 }
 
+/// Opening the baffle: every particle's baffle contact loses its history (drop_baffle_history).
+template <class FS>
+void drop_baffle_histories(const SimParams& prm, ParticleStore& p) {
+    if constexpr (FS::kFriction) {
+        const ParticleView view{p.position.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+        for (int64_t i = 0; i < static_cast<int64_t>(p.size()); ++i)
+            drop_baffle_history<FS>(prm.funnel, view, i, WallHistoryView{&p.wall_history[i * kWallSlots], 1});
+    }
+}
+
 /// Velocity Verlet's first half kick and drift of every active particle (with `owned`, only
 /// those with owned[i] != 0), counting the exits below the orifice and removing particles
 /// below the outlet.

@@ -163,8 +163,9 @@ HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const Par
 /// The walls a particle may touch, in the order their forces are summed.
 enum WallTerm : int { kTermCylinder, kTermBottom, kTermBaffle, kWallTerms };
 
-/// Wall term s of particle i: the cylinder; the bottom face or, off the face on the orifice
-/// side, the rim edge (one surface, one history slot); the baffle while it is closed.
+/// Wall term s of particle i: the cylinder; the bottom surface (face, or off the face on the
+/// orifice side the rim edge; on a flat bottom with the baffle closed the whole plane: one
+/// surface, one history slot); the closed baffle's own contact on a cone (walls.hpp).
 template <class FS>
 HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeometry& g,
                                         bool baffle_closed, const ParticleView& p, int64_t i,
@@ -181,14 +182,24 @@ HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeom
         return wall_contribution<kF, S, F>(pw, cylinder_contact(g, xi, ri), ri, mi, v_rel, wi,
                                            wall.slot(kWallCylinder), prm.dt);
     }
-    if (s == kTermBottom) {
-        WallContactT<S> bottom = FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri);
-        if (!bottom.touching) bottom = rim_contact(g, xi, ri);
-        return wall_contribution<kF, S, F>(pw, bottom, ri, mi, vi, wi, wall.slot(kWallBottom), prm.dt);
-    }
-    if (!baffle_closed) return Contribution{};
-    return wall_contribution<kF, S, F>(pw, baffle_contact(g, xi, ri), ri, mi, vi, wi,
+    if (s == kTermBottom)
+        return wall_contribution<kF, S, F>(pw, bottom_contact<FS::kCone>(g, xi, ri, baffle_closed), ri, mi,
+                                           vi, wi, wall.slot(kWallBottom), prm.dt);
+    // the flat bottom's baffle is in its floor plane; an open baffle's slot was cleared on opening
+    if (!FS::kCone || !baffle_closed) return Contribution{};
+    return wall_contribution<kF, S, F>(pw, baffle_disc_contact(g, xi, ri), ri, mi, vi, wi,
                                        wall.slot(kWallBaffle), prm.dt);
+}
+
+/// Opening the baffle: clears the history of particle i's baffle contact (baffle_history_slot),
+/// the same on every backend; every other contact keeps its spring.
+template <class FS>
+HOPPER_HD inline void drop_baffle_history(const FunnelGeometry& g, const ParticleView& p, int64_t i,
+                                          const WallHistoryView& wall) {
+    if constexpr (FS::kFriction) {
+        const int slot = baffle_history_slot<FS::kCone>(g, vec_cast<typename FS::StateReal>(p.x[i]));
+        if (slot >= 0) *wall.slot(slot) = Vec3{};
+    }
 }
 
 /// The largest overlap of active particle i with a listed partner or a wall, over its radius
@@ -207,10 +218,9 @@ HOPPER_HD inline Real max_overlap_ratio(const FunnelGeometry& g, bool baffle_clo
         const S dn = ri + rj - hd::sqrt(norm2(vec_cast<S>(p.x[j]) - xi));
         if (dn > 0) worst = hd::fmax(worst, dn / hd::fmin(ri, rj));
     }
-    WallContactT<S> walls[kWallTerms] = {
-        cylinder_contact(g, xi, ri), FS::kCone ? cone_contact(g, xi, ri) : flat_bottom_contact(g, xi, ri),
-        baffle_closed ? baffle_contact(g, xi, ri) : WallContactT<S>{}};
-    if (!walls[kTermBottom].touching) walls[kTermBottom] = rim_contact(g, xi, ri);
+    const WallContactT<S> walls[kWallTerms] = {cylinder_contact(g, xi, ri),
+                                               bottom_contact<FS::kCone>(g, xi, ri, baffle_closed),
+                                               baffle_contact<FS::kCone>(g, xi, ri, baffle_closed)};
     for (const WallContactT<S>& c : walls)
         if (c.touching) worst = hd::fmax(worst, (ri - c.distance) / ri);
     return Real(worst);

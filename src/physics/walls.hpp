@@ -9,8 +9,9 @@ namespace hopper {
 /// Analytic funnel in its own frame: axis = z, orifice plane z = 0, orifice centre at the
 /// origin. The cone (angle theta from the horizontal; theta = 0 is the flat bottom) runs from
 /// the orifice rim (radius r_o, z = 0) up to the cylinder (radius r_c) at z = cone_top_z
-/// = (r_c - r_o) tan(theta). The cylinder spans z >= cone_top_z. The baffle is the plane
-/// z = baffle_z closing the orifice while it is in place. The cylinder's surface may slide
+/// = (r_c - r_o) tan(theta). The cylinder spans z >= cone_top_z. The baffle closes the orifice
+/// while it is in place: it covers the disc r < r_o of the orifice plane and nothing else
+/// (docs/model.md, "The baffle"). The cylinder's surface may slide
 /// upward along the axis at cylinder_wall_speed (0 for the study): seen from the wall this is a
 /// base lowered at that speed, which mobilises the wall friction of a resting pile (validation
 /// V-18, Janssen); the wall's shape does not change.
@@ -21,13 +22,14 @@ struct FunnelGeometry {
     Real cone_cos = 1;         ///< cos(theta)
     Real cone_length = 0;      ///< length of the cone's generatrix, (r_c - r_o)/cos(theta) [m]
     Real cone_top_z = 0;       ///< height of the cone-cylinder junction [m]
-    Real baffle_z = 0;         ///< height of the baffle plane [m]
     Real cylinder_wall_speed = 0;  ///< upward speed of the cylinder's surface [m/s]
 };
 
 /// Tangential-history slots of a particle's wall contacts. The bottom face (flat or cone) and
 /// the orifice rim are one continuous surface and never touch a particle at the same time, so
 /// they share a slot: the spring carries over as a particle rolls from the face onto the edge.
+/// On a flat bottom the closed baffle is part of that surface too (one plane); only on a cone,
+/// where it meets the face at a corner, has it a slot of its own.
 enum WallSlot : int { kWallCylinder = 0, kWallBottom = 1, kWallBaffle = 2 };
 constexpr int kWallSlots = 3;
 
@@ -71,13 +73,22 @@ HOPPER_HD inline WallContactT<T> cylinder_contact(const FunnelGeometry& g, Vec3T
     return c;
 }
 
-/// Flat bottom (theta = 0): the plane z = 0 outside the orifice, r >= r_o.
+/// Is the centre's foot in the orifice plane inside the orifice (r < r_o)?
 template <class T = Real>
-HOPPER_HD inline WallContactT<T> flat_bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+HOPPER_HD inline bool over_orifice(const FunnelGeometry& g, Vec3T<T> p) {
+    const T r_o = static_cast<T>(g.orifice_radius);
+    return p.x * p.x + p.y * p.y < r_o * r_o;
+}
+
+/// Flat bottom (theta = 0): the plane z = 0 outside the orifice, r >= r_o; with the orifice
+/// covered by the closed baffle, the whole plane: floor and baffle are then one flat surface,
+/// one contact whichever side of the rim circle the centre is on (docs/model.md, "The baffle").
+template <class T = Real>
+HOPPER_HD inline WallContactT<T> flat_bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius,
+                                                     bool orifice_covered = false) {
     WallContactT<T> c;
     if (p.z <= 0 || p.z >= radius) return c;
-    const T r_o = static_cast<T>(g.orifice_radius);
-    if (p.x * p.x + p.y * p.y < r_o * r_o) return c;
+    if (!orifice_covered && over_orifice(g, p)) return c;
     c.touching = true;
     c.distance = p.z;
     c.normal = {0, 0, 1};
@@ -125,16 +136,47 @@ HOPPER_HD inline WallContactT<T> rim_contact(const FunnelGeometry& g, Vec3T<T> p
     return c;
 }
 
-/// The baffle: the plane z = baffle_z, normal +z, acting on centres above it.
+/// The baffle on a cone bottom: the disc r < r_o of the orifice plane z = 0, acting on centres
+/// above it whose foot lies on the disc. Cone face and disc meet at the rim circle in a concave
+/// corner, where a particle touches both, each with the face's own law; the rim edge is covered.
 template <class T = Real>
-HOPPER_HD inline WallContactT<T> baffle_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+HOPPER_HD inline WallContactT<T> baffle_disc_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
     WallContactT<T> c;
-    const T dist = p.z - static_cast<T>(g.baffle_z);
-    if (dist <= 0 || dist >= radius) return c;
+    if (p.z <= 0 || p.z >= radius || !over_orifice(g, p)) return c;
     c.touching = true;
-    c.distance = dist;
+    c.distance = p.z;
     c.normal = {0, 0, 1};
     return c;
+}
+
+/// The bottom surface's contact, the one of history slot kWallBottom: the cone face or the flat
+/// floor and, off the face on the orifice side, the rim edge. While the baffle is closed the
+/// rim is covered, and on a flat bottom the floor plane runs on over the baffle.
+template <bool kCone, class T = Real>
+HOPPER_HD inline WallContactT<T> bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius,
+                                                bool baffle_closed) {
+    const WallContactT<T> face = kCone ? cone_contact(g, p, radius) : flat_bottom_contact(g, p, radius, baffle_closed);
+    if (face.touching || baffle_closed) return face;
+    return rim_contact(g, p, radius);
+}
+
+/// The closed baffle's own contact (history slot kWallBaffle): on a cone bottom the disc; on a
+/// flat bottom none, the baffle being part of the floor plane of bottom_contact.
+template <bool kCone, class T = Real>
+HOPPER_HD inline WallContactT<T> baffle_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius,
+                                                bool baffle_closed) {
+    if (!kCone || !baffle_closed) return WallContactT<T>{};
+    return baffle_disc_contact(g, p, radius);
+}
+
+/// The wall-history slot that opening the baffle clears for a particle centred at p, or -1:
+/// the baffle's contacts go, every other contact keeps its spring. On a cone that is the
+/// baffle's own slot; on a flat bottom the floor slot of a particle whose centre is over the
+/// orifice (its plane contact was with the baffle), and nothing for the others.
+template <bool kCone, class T = Real>
+HOPPER_HD inline int baffle_history_slot(const FunnelGeometry& g, Vec3T<T> p) {
+    if (kCone) return kWallBaffle;
+    return over_orifice(g, p) ? kWallBottom : -1;
 }
 
 }  // namespace hopper

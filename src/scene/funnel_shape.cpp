@@ -24,7 +24,6 @@ FunnelGeometry funnel_geometry(const SceneDesc& s) {
     g.cone_cos = std::cos(theta);
     g.cone_length = (f.cylinder_radius - f.orifice_radius) / g.cone_cos;
     g.cone_top_z = f.cone_top_z;
-    g.baffle_z = 0;
     g.cylinder_wall_speed = s.cylinder_wall_speed;
     return g;
 }

@@ -105,6 +105,39 @@ TEST_P(BackendTest, RoughFloorPileAgreesWithCpuReference) {
                 backend_name(kind()), static_cast<long long>(steps), dx, touching_floor);
 }
 
+// Opening the baffle of a settled pile clears the histories of the baffle's contacts and no
+// others (walls.hpp baffle_history_slot): on a flat bottom the floor springs of the grains over
+// the orifice, on a cone the disc's slot; every other wall spring is kept bit for bit.
+TEST_P(BackendTest, OpeningClearsOnlyTheBafflesContacts) {
+    for (const std::string cone : {"", "  cone_angle: 30\n"}) {
+        SCOPED_TRACE(cone.empty() ? "flat bottom" : "30 degree cone");
+        const SceneDesc s = test::lattice_pile(cone);
+        test::Engine e(s, true, kind());
+        e.advance(30000);
+        const SimState before = e.state();
+        e.backend->set_baffle(false);
+        const SimState after = e.state();
+        const ParticleStore &p = before.particles, &q = after.particles;
+        ASSERT_EQ(p.id, q.id);
+        const FunnelGeometry& g = e.params.funnel;
+        int cleared = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const int drop = cone.empty() ? baffle_history_slot<false>(g, p.position[i])
+                                          : baffle_history_slot<true>(g, p.position[i]);
+            for (int slot = 0; slot < kWallSlots; ++slot) {
+                const Vec3 h0 = p.wall_history[i * kWallSlots + slot], h1 = q.wall_history[i * kWallSlots + slot];
+                if (slot == drop) {
+                    EXPECT_EQ(norm(h1), 0) << "particle " << p.id[i];
+                    cleared += norm(h0) > 0;
+                } else {
+                    EXPECT_EQ(0, std::memcmp(&h0, &h1, sizeof(Vec3))) << "particle " << p.id[i] << " slot " << slot;
+                }
+            }
+        }
+        EXPECT_GT(cleared, 0) << "no baffle contact carried a spring";
+    }
+}
+
 TEST_P(BackendTest, StoredStateContinuesBitForBit) {
     const SceneDesc s = test::lattice_pile();
     test::Engine whole(s, true, kind());

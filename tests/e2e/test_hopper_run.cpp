@@ -42,7 +42,12 @@ void expect_identical(const Finished& a, const Finished& b) {
     EXPECT_EQ(std::memcmp(&a.result.clog_time, &b.result.clog_time, sizeof(Real)), 0);
     EXPECT_EQ(a.result.pour_time, b.result.pour_time);
     EXPECT_EQ(a.result.settle_time, b.result.settle_time);
-    const ParticleStore &p = a.state.particles, &q = b.state.particles;
+    // the particles still in the simulation: one removed below the outlet stays in the store,
+    // inactive, until the next neighbour rebuild compacts it away, and the rebuilds' timing
+    // is free to differ
+    ParticleStore p = a.state.particles, q = b.state.particles;
+    p.compact(p.active);
+    q.compact(q.active);
     EXPECT_TRUE(same_bits(p.id, q.id));
     EXPECT_TRUE(same_bits(p.position, q.position));
     EXPECT_TRUE(same_bits(p.velocity, q.velocity));
@@ -181,8 +186,8 @@ TEST(HopperRun, ConicalHopperHoldsItsPileAndDischarges) {
     int on_cone = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const Real r = p.radius[i];
-        for (const WallContact& c : {cylinder_contact(g, p.position[i], r), cone_contact(g, p.position[i], r),
-                                     rim_contact(g, p.position[i], r), baffle_contact(g, p.position[i], r)})
+        for (const WallContact& c : {cylinder_contact(g, p.position[i], r), bottom_contact<true>(g, p.position[i], r, true),
+                                     baffle_contact<true>(g, p.position[i], r, true)})
             if (c.touching) {
                 EXPECT_GT(c.distance, 0.99 * r) << "particle " << p.id[i];
             }

@@ -107,11 +107,57 @@ TEST(Walls, FaceAndRimJoinContinuously) {
     }
 }
 
-TEST(Walls, BaffleIsThePlaneOfTheOrifice) {
+TEST(Walls, ClosedBaffleMakesTheFlatBottomOnePlane) {
     const FunnelGeometry g = funnel(0);
-    const WallContact c = baffle_contact(g, {0, 0, 4.5e-4}, R);
-    ASSERT_TRUE(c.touching);
-    EXPECT_NEAR(c.distance, 4.5e-4, 1e-16);
-    EXPECT_EQ(c.normal.z, 1);
-    EXPECT_FALSE(baffle_contact(g, {0, 0, 6e-4}, R).touching);
+    // over the orifice, on the rim circle and over the floor: one plane contact, at the
+    // centre's height, and no rim edge (it is covered)
+    for (const Real x : {0.0, g.orifice_radius - 3e-4, g.orifice_radius, 3e-3}) {
+        const WallContact c = bottom_contact<false>(g, Vec3{x, 0, 4.5e-4}, R, true);
+        ASSERT_TRUE(c.touching) << x;
+        EXPECT_EQ(c.distance, 4.5e-4);
+        EXPECT_EQ(c.normal.z, 1);
+        EXPECT_FALSE(baffle_contact<false>(g, Vec3{x, 0, 4.5e-4}, R, true).touching) << x;
+    }
+    // open: the floor ends at the rim circle and the rim edge takes over
+    const Vec3 near_rim{g.orifice_radius - 3e-4, 0, 2e-4};
+    const WallContact open = bottom_contact<false>(g, near_rim, R, false);
+    ASSERT_TRUE(open.touching);
+    EXPECT_NEAR(open.distance, std::hypot(3e-4, 2e-4), 1e-16);
+    EXPECT_FALSE(bottom_contact<false>(g, Vec3{0, 0, 4.5e-4}, R, false).touching);
+    EXPECT_FALSE(bottom_contact<false>(g, Vec3{0, 0, 6e-4}, R, true).touching);
+}
+
+TEST(Walls, ClosedBaffleOnAConeIsTheOrificeDisc) {
+    const Real theta = 30, t = theta * M_PI / 180;
+    const FunnelGeometry g = funnel(theta);
+    // inside the orifice: the disc, at the centre's height
+    const WallContact disc = baffle_contact<true>(g, Vec3{1e-3, 0, 4e-4}, R, true);
+    ASSERT_TRUE(disc.touching);
+    EXPECT_EQ(disc.distance, 4e-4);
+    EXPECT_EQ(disc.normal.z, 1);
+    EXPECT_FALSE(baffle_contact<true>(g, Vec3{1e-3, 0, 4e-4}, R, false).touching);  // opened
+    // on the face just outside the rim circle: the face only, although the centre is less
+    // than R above the orifice plane (the disc ends at the rim)
+    const Vec3 on_face{g.orifice_radius + 3e-4 * std::cos(t) - 4e-4 * std::sin(t), 0,
+                       3e-4 * std::sin(t) + 4e-4 * std::cos(t)};
+    ASSERT_GT(std::hypot(on_face.x, on_face.y), g.orifice_radius);
+    ASSERT_LT(on_face.z, R);
+    EXPECT_TRUE(bottom_contact<true>(g, on_face, R, true).touching);
+    EXPECT_FALSE(baffle_contact<true>(g, on_face, R, true).touching);
+    // the corner: a centre R from both the disc and the face touches both; the rim is covered
+    const Real rho = g.orifice_radius - 0.9 * R * std::tan(t / 2);
+    const Vec3 corner{rho, 0, 0.9 * R};
+    EXPECT_TRUE(baffle_contact<true>(g, corner, R, true).touching);
+    EXPECT_TRUE(cone_contact(g, corner, R).touching);
+    const Vec3 below_face{g.orifice_radius - 3e-4, 0, 2e-4};  // foot off the face: rim side
+    EXPECT_FALSE(bottom_contact<true>(g, below_face, R, true).touching);
+    EXPECT_TRUE(bottom_contact<true>(g, below_face, R, false).touching);
+}
+
+TEST(Walls, OpeningClearsOnlyTheBafflesHistorySlot) {
+    const FunnelGeometry g = funnel(0);
+    EXPECT_EQ(baffle_history_slot<false>(g, Vec3{1e-3, 0, 4e-4}), kWallBottom);  // over the orifice
+    EXPECT_EQ(baffle_history_slot<false>(g, Vec3{g.orifice_radius, 0, 4e-4}), -1);  // on the floor
+    EXPECT_EQ(baffle_history_slot<false>(g, Vec3{3e-3, 0, 4e-4}), -1);
+    EXPECT_EQ(baffle_history_slot<true>(funnel(30), Vec3{3e-3, 0, 4e-4}), kWallBaffle);
 }

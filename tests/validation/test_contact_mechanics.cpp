@@ -85,9 +85,10 @@ TEST(ContactMechanics, NormalAndTangentialOscillationPeriods) {
             ? fmt::format("{{position: [0, 0, {:.17g}], velocity: [5.0e-6, 0, 0]}}", z0)
             : fmt::format("{{position: [0, 0, {:.17g}], velocity: [0, 0, 5.0e-6]}}", z0);
         test::Engine eng(test::scene(sphere_scene(p, 1.0, dt, kG)));
-        // the signal: the normal velocity, or the stored tangential spring of the baffle
+        // the signal: the normal velocity, or the stored tangential spring of the bottom plane
+        // (floor and closed baffle are one surface)
         auto signal = [&](const ParticleStore& s) {
-            return tangential ? s.wall_history[kWallBaffle].x : s.velocity[0].z;
+            return tangential ? s.wall_history[kWallBottom].x : s.velocity[0].z;
         };
         Real prev = signal(eng.state().particles), first = -1, last = -1;
         int crossings = 0;

@@ -41,9 +41,9 @@ Energy total_energy(const test::Engine& e, bool baffle) {
         }
         const FunnelGeometry& g = prm.funnel;
         const Real r = p.radius[i];
-        for (const WallContact& c : {cylinder_contact(g, p.position[i], r), flat_bottom_contact(g, p.position[i], r),
-                                     rim_contact(g, p.position[i], r),
-                                     baffle ? baffle_contact(g, p.position[i], r) : WallContact{}})
+        for (const WallContact& c : {cylinder_contact(g, p.position[i], r),
+                                     bottom_contact<false>(g, p.position[i], r, baffle),
+                                     baffle_contact<false>(g, p.position[i], r, baffle)})
             if (c.touching) out.total += hertz_energy(prm.particle_wall.y_star, r, r - c.distance);
     }
     return out;
