@@ -9,15 +9,29 @@ target_compile_definitions(hopper_test_support INTERFACE
   HOPPER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 include(GoogleTest)
+# GPU tests run in a CUDA build unless DEM_SKIP_GPU_TESTS is on; they carry the label `gpu`
+# (`ctest -L gpu` on a GPU machine) and fail, not skip, when the GPU gives a wrong answer or
+# when there is no GPU.
+set(HOPPER_GPU_TESTS OFF)
+if(HOPPER_WITH_CUDA AND NOT DEM_SKIP_GPU_TESTS)
+  set(HOPPER_GPU_TESTS ON)
+endif()
 function(hopper_test name)
-  cmake_parse_arguments(T "" "LABEL" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "PER_BACKEND" "LABEL" "SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE hopper_test_support)
   add_dependencies(${name} hopper)
   # ctest runs tests side by side: one OpenMP thread each (threads of parallel tests spinning
   # on a small machine starve each other); tests that compare thread counts set them themselves
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABEL}" ENVIRONMENT OMP_NUM_THREADS=1
-                       DISCOVERY_TIMEOUT 60)
+  if(T_PER_BACKEND AND HOPPER_GPU_TESTS)  # the CUDA instances (suffix /cuda) are GPU tests
+    gtest_discover_tests(${name} TEST_FILTER "*/cpu" PROPERTIES LABELS "${T_LABEL}"
+                         ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} TEST_FILTER "*/cuda" PROPERTIES LABELS "${T_LABEL};gpu"
+                         ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABEL}" ENVIRONMENT OMP_NUM_THREADS=1
+                         DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 hopper_test(unit_tests LABEL unit SOURCES
@@ -42,8 +56,9 @@ hopper_test(validation_tests LABEL validation SOURCES
   validation/test_contact_mechanics.cpp
   validation/test_chung_ooi.cpp
   validation/test_hard_cases.cpp
-  validation/test_rough_floor.cpp)
-hopper_test(backend_tests LABEL backend SOURCES
+  validation/test_rough_floor.cpp
+  validation/test_baffle.cpp)
+hopper_test(backend_tests PER_BACKEND LABEL backend SOURCES
   backend/test_backends.cpp
   backend/test_hard_cases_on_backends.cpp)
 if(DEM_SKIP_GPU_TESTS)
@@ -56,20 +71,65 @@ hopper_test(e2e_tests LABEL e2e SOURCES
   e2e/test_hopper_run.cpp
   e2e/test_cli.cpp)
 
-# The XDMF sidecar resolves to the snapshot datasets (what ParaView reads): run a tiny scene
-# with snapshots, then check the sidecar with h5py.
-find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(DEBIAN_PYTHON3)
-  add_test(NAME xdmf_sidecar_opens
-           COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
-                   -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/xdmf_test
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/xdmf_sidecar.cmake)
-  set_tests_properties(xdmf_sidecar_opens PROPERTIES LABELS e2e)
+# Python 3 with numpy, scipy and h5py (ci/install_deps.sh adds matplotlib and PyYAML for the
+# tools) runs the tool tests and the tests that read results files: the first python3 that
+# imports them, Debian's /usr/bin/python3 before the PATH's. Without one those tests are not
+# registered, and configuring says so.
+find_program(HOPPER_PYTHON_DEBIAN python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(HOPPER_PYTHON_ON_PATH python3)
+set(HOPPER_PYTHON "")
+foreach(py ${HOPPER_PYTHON_DEBIAN} ${HOPPER_PYTHON_ON_PATH})
+  if(NOT HOPPER_PYTHON)
+    execute_process(COMMAND ${py} -c "import numpy, scipy, h5py" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(HOPPER_PYTHON ${py})
+    endif()
+  endif()
+endforeach()
+if(NOT HOPPER_PYTHON)
+  message(WARNING "hopper: no python3 with numpy, scipy and h5py; the tool and results-file tests are not registered")
+endif()
+
+# The decomposition on 1, 2 and 3 MPI ranks (C++ only)
+if(HOPPER_WITH_MPI)
+  add_executable(mpi_tests mpi/test_halo_exchange.cpp mpi/test_decomposed_run.cpp)
+  target_link_libraries(mpi_tests PRIVATE hopper_test_support)
+  if(DEM_SKIP_GPU_TESTS)
+    target_compile_definitions(mpi_tests PRIVATE HOPPER_SKIP_GPU_TESTS)
+  endif()
+  foreach(ranks 1 2 3)
+    add_test(NAME mpi_decomposition_${ranks}_ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} -n ${ranks} --oversubscribe $<TARGET_FILE:mpi_tests>)
+    set_tests_properties(mpi_decomposition_${ranks}_ranks PROPERTIES LABELS mpi PROCESSORS 2
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endforeach()
+  if(HOPPER_GPU_TESTS)  # the decomposition's GPU tests on 2 ranks sharing the GPU
+    add_test(NAME gpu_decomposition_2_ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} -n 2 --oversubscribe $<TARGET_FILE:mpi_tests> --gtest_filter=*Gpu*)
+    set_tests_properties(gpu_decomposition_2_ranks PROPERTIES LABELS gpu PROCESSORS 2
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endif()
+endif()
+
+# A test that runs the program and checks what it wrote with Python: NAME, LABEL, the cmake
+# script under tests/, then extra -D definitions.
+function(hopper_script_test name label script)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${HOPPER_PYTHON}
+                   -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+  set_tests_properties(${name} PROPERTIES LABELS "${label}")
+endfunction()
+
+if(HOPPER_PYTHON)
+  # the XDMF sidecar resolves to the snapshot datasets (what ParaView reads)
+  hopper_script_test(xdmf_sidecar_opens e2e e2e/xdmf_sidecar.cmake)
   # each analysis tool against synthetic files with known answers: tests/tools/test_<tool>.py
   # runs tools/<tool> and checks what it recovers
   function(hopper_tool_test name tool)
     add_test(NAME ${name}
-             COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_${tool}.py
+             COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_${tool}.py
                      ${PROJECT_SOURCE_DIR}/tools/${tool} ${CMAKE_CURRENT_BINARY_DIR}/tools_${tool})
     set_tests_properties(${name} PROPERTIES LABELS tools)
   endfunction()
@@ -80,40 +140,39 @@ if(DEBIAN_PYTHON3)
   hopper_tool_test(tools_trim_run_keeps_what_the_tools_read trim_run)
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
-           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py
+           COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py
                    $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}/input/studies/smoke.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/study_resume)
   set_tests_properties(study_smoke_resume PROPERTIES LABELS e2e)
-  # replicas dealt out over 2 MPI ranks (each its own pool) give the 1-rank rows
   if(HOPPER_WITH_MPI)
-    add_executable(mpi_tests mpi/test_halo_exchange.cpp mpi/test_decomposed_run.cpp)
-    target_link_libraries(mpi_tests PRIVATE hopper_test_support)
-    if(DEM_SKIP_GPU_TESTS)
-      target_compile_definitions(mpi_tests PRIVATE HOPPER_SKIP_GPU_TESTS)
+    # replicas dealt out over 2 ranks (each its own pool), rank files, a study over ranks
+    hopper_script_test(mpi_ensemble_over_ranks mpi mpi/ensemble_over_ranks.cmake)
+    hopper_script_test(mpi_files_over_ranks mpi mpi/files_over_ranks.cmake)
+    hopper_script_test(mpi_study_over_ranks mpi mpi/study_over_ranks.cmake)
+    set_tests_properties(mpi_ensemble_over_ranks mpi_files_over_ranks mpi_study_over_ranks PROPERTIES PROCESSORS 2)
+  endif()
+  if(HOPPER_GPU_TESTS)
+    # the GPU pool's study rows against the CPU's, row for row
+    hopper_script_test(gpu_study_rows_equal_the_cpu_rows gpu gpu/study_rows_on_gpu.cmake)
+    if(HOPPER_WITH_MPI)  # one scene split over 2 GPU ranks against one CPU rank
+      hopper_script_test(gpu_split_run_equals_the_cpu_run gpu gpu/split_run_on_gpu.cmake)
+      set_tests_properties(gpu_split_run_equals_the_cpu_run PROPERTIES PROCESSORS 2)
     endif()
-    foreach(ranks 1 2 3)
-      add_test(NAME mpi_decomposition_${ranks}_ranks
-               COMMAND ${MPIEXEC_EXECUTABLE} -n ${ranks} --oversubscribe $<TARGET_FILE:mpi_tests>)
-      set_tests_properties(mpi_decomposition_${ranks}_ranks PROPERTIES LABELS mpi PROCESSORS 2
-        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
-    endforeach()
-    add_test(NAME mpi_ensemble_over_ranks
-             COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
-                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
-                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_ensemble
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/ensemble_over_ranks.cmake)
-    set_tests_properties(mpi_ensemble_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
-    add_test(NAME mpi_files_over_ranks
-             COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
-                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
-                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_files
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/files_over_ranks.cmake)
-    set_tests_properties(mpi_files_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
-    add_test(NAME mpi_study_over_ranks
-             COMMAND ${CMAKE_COMMAND} -DHOPPER=$<TARGET_FILE:hopper> -DPYTHON=${DEBIAN_PYTHON3}
-                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
-                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_study
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/study_over_ranks.cmake)
-    set_tests_properties(mpi_study_over_ranks PROPERTIES LABELS mpi PROCESSORS 2)
+  endif()
+endif()
+
+# compute-sanitizer over the short CUDA backend tests: memcheck (out-of-bounds and misaligned
+# accesses, leaks) and racecheck (shared-memory races; slow, so fewer steps)
+if(HOPPER_GPU_TESTS)
+  find_program(COMPUTE_SANITIZER compute-sanitizer PATHS ${CUDAToolkit_BIN_DIR} /usr/local/cuda/bin)
+  if(COMPUTE_SANITIZER)
+    add_test(NAME gpu_memcheck
+             COMMAND ${COMPUTE_SANITIZER} --tool memcheck --error-exitcode 9 $<TARGET_FILE:backend_tests>
+                     --gtest_filter=*ShortRun*/cuda:*Stored*/cuda:*RoughFloor*/cuda)
+    set_tests_properties(gpu_memcheck PROPERTIES LABELS "gpu;sanitizer" ENVIRONMENT HOPPER_TEST_STEPS=2000)
+    add_test(NAME gpu_racecheck
+             COMMAND ${COMPUTE_SANITIZER} --tool racecheck --error-exitcode 9 $<TARGET_FILE:backend_tests>
+                     --gtest_filter=*ShortRun*/cuda)
+    set_tests_properties(gpu_racecheck PROPERTIES LABELS "gpu;sanitizer" ENVIRONMENT HOPPER_TEST_STEPS=200)
   endif()
 endif()

@@ -7,7 +7,8 @@ Rows are matched by (configuration, seed, replica). Prints how many replicas giv
 reason, avalanche size and step count) and the two-sample Kolmogorov-Smirnov test of the
 avalanche-size distributions (clogged replicas; censored ones are listed apart). Exits 1 when
 the distributions differ (p <= 0.05), or, with fewer than two clogged replicas on a side, when
-any row differs.
+any row differs. With --require-identical it exits 1 unless both hold the same replicas and every
+row is identical (the CPU-GPU agreement checks).
 """
 import argparse
 import sys
@@ -35,6 +36,8 @@ def main():
     ap.add_argument("--a", nargs="+", required=True, help="results files of the first ensemble")
     ap.add_argument("--b", nargs="+", required=True, help="results files of the second ensemble")
     ap.add_argument("--names", nargs=2, default=["a", "b"])
+    ap.add_argument("--require-identical", action="store_true",
+                    help="fail unless both hold the same replicas, every row identical")
     args = ap.parse_args()
     a, b = load(args.a), load(args.b)
     common = sorted(set(a) & set(b))
@@ -49,6 +52,12 @@ def main():
         if k not in same:
             print(f"  differs: configuration {k[0]} seed {k[1]} replica {k[2]}: {na} s = {a[k]['avalanche_size']} "
                   f"({a[k]['steps']} steps), {nb} s = {b[k]['avalanche_size']} ({b[k]['steps']} steps)")
+    if args.require_identical:
+        if set(a) != set(b) or len(same) != len(common):
+            print("not identical: the ensembles differ in their replicas or rows")
+            return 1
+        print("identical: every replica in both, every row the same")
+        return 0
     clogged = lambda rows: np.array([rows[k]["avalanche_size"] for k in common if not rows[k]["censored"]])
     sa, sb = clogged(a), clogged(b)
     print(f"clogged: {na} {len(sa)}, {nb} {len(sb)}; censored: {na} {len(common) - len(sa)}, "
