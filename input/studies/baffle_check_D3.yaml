@@ -5,3 +5,5 @@
 scene: ../flat_D3.yaml
 replicas: 32
 seed: 1
+sweep:
+  discharge.stop_at_rest: [false]   # the full clog window, as those rows; the early rule recorded

@@ -25,6 +25,8 @@ void write_replica_snapshot(hid_t f, const ReplicaSnapshot& snapshot) {
     h5_write_attribute(f, "baffle_closed", static_cast<int64_t>(s.baffle_closed));
     h5_write_attribute(f, "settled", static_cast<int64_t>(s.settled));
     h5_write_attribute(f, "reason", static_cast<int64_t>(s.reason));
+    h5_write_attribute(f, "rest_step", s.rest_step);
+    h5_write_attribute(f, "rest_exits", s.rest_exits);
     const ParticleStore& p = snapshot.state.particles;
     h5_write_attribute(f, "rotation", static_cast<int64_t>(p.rotation));
     H5Handle g = h5_open_or_create_group(f, "particles");
@@ -63,6 +65,8 @@ ReplicaSnapshot read_replica_snapshot(hid_t f, const std::string& where) {
     s.baffle_closed = h5_read_int_attribute(f, "baffle_closed") != 0;
     s.settled = h5_read_int_attribute(f, "settled") != 0;
     s.reason = static_cast<EndReason>(h5_read_int_attribute(f, "reason"));
+    s.rest_step = h5_read_int_attribute(f, "rest_step");
+    s.rest_exits = h5_read_int_attribute(f, "rest_exits");
     ParticleStore& p = ck.state.particles;
     p.rotation = h5_read_int_attribute(f, "rotation") != 0;
     H5Handle g(H5Gopen2(f, "particles", H5P_DEFAULT), "particles");

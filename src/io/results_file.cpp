@@ -25,6 +25,8 @@ struct ResultRecord {
     int64_t particles_remaining;
     int64_t steps;
     double wall_seconds;
+    int64_t rest_avalanche_size;
+    double rest_time;
 };
 
 H5Handle end_reason_type() {
@@ -53,6 +55,8 @@ H5Handle record_type() {
     HOPPER_FIELD(particles_remaining, H5T_NATIVE_INT64);
     HOPPER_FIELD(steps, H5T_NATIVE_INT64);
     HOPPER_FIELD(wall_seconds, H5T_NATIVE_DOUBLE);
+    HOPPER_FIELD(rest_avalanche_size, H5T_NATIVE_INT64);
+    HOPPER_FIELD(rest_time, H5T_NATIVE_DOUBLE);
 #undef HOPPER_FIELD
     return t;
 }
@@ -75,7 +79,7 @@ void append_results(hid_t file, const std::vector<ReplicaResult>& rows) {
         recs.push_back({r.configuration, r.seed, r.replica, r.avalanche_size, r.clog_time,
                         uint8_t(r.censored), int32_t(r.reason), r.pour_time, r.settle_time,
                         r.discharge_time, uint8_t(r.settled), r.particles_remaining, r.steps,
-                        r.wall_seconds});
+                        r.wall_seconds, r.rest_avalanche_size, r.rest_time});
     H5Handle set(H5Dopen2(file, "results", H5P_DEFAULT), "results");
     H5Handle old_space(H5Dget_space(set));
     hsize_t n = 0;
@@ -95,7 +99,9 @@ std::vector<ReplicaResult> read_results(hid_t file) {
     H5Handle space(H5Dget_space(set));
     hsize_t n = 0;
     H5Sget_simple_extent_dims(space, &n, nullptr);
-    std::vector<ResultRecord> recs(n);
+    // rows written before a field existed keep its default (HDF5 converts compound rows by
+    // member name and leaves members the file lacks as they are)
+    std::vector<ResultRecord> recs(n, ResultRecord{0, 0, 0, -1, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, -1, -1});
     H5Handle type = record_type();
     if (n > 0) h5_check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs.data()), "read rows");
     std::vector<ReplicaResult> out;
@@ -115,6 +121,8 @@ std::vector<ReplicaResult> read_results(hid_t file) {
         r.particles_remaining = c.particles_remaining;
         r.steps = c.steps;
         r.wall_seconds = c.wall_seconds;
+        r.rest_avalanche_size = c.rest_avalanche_size;
+        r.rest_time = c.rest_time;
         out.push_back(r);
     }
     return out;

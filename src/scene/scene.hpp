@@ -96,6 +96,9 @@ struct SceneDesc {
     Real clog_window = 0.3;      ///< no exit for this long ... [s]
     Real clog_speed = 5e-3;      ///< ... and every particle near the orifice slower than this
     Real clog_region = 3;        ///< "near": within this many orifice diameters of its centre
+    Real rest_window = 0.05;     ///< the clog is certain after no exit for this long ...
+    Real rest_speed = 5e-4;      ///< ... with every particle near the orifice slower than this
+    bool stop_at_rest = true;    ///< end there (false: record that moment, wait the full window)
     Real discharge_time_limit = 5.0;  ///< censored after this long without a clog [s]
 
     // domain decomposition (runs over several MPI ranks)

@@ -289,6 +289,9 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.clog_window = dis.number("clog_window", s.clog_window);
     s.clog_speed = dis.number("clog_speed", s.clog_speed);
     s.clog_region = dis.number("clog_region", s.clog_region);
+    s.rest_window = dis.number("rest_window", s.rest_window);
+    s.rest_speed = dis.number("rest_speed", s.rest_speed);
+    s.stop_at_rest = dis.boolean("stop_at_rest", s.stop_at_rest);
     s.discharge_time_limit = dis.number("time_limit", s.discharge_time_limit);
     dis.reject_unknown_keys();
     require(s.exit_depth > 0, dis, "exit_depth", "must be positive");
@@ -298,6 +301,11 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     require(s.clog_window > 0, dis, "clog_window", "must be positive (seconds)");
     require(s.clog_speed > 0, dis, "clog_speed", "must be positive (m/s)");
     require(s.clog_region > 0, dis, "clog_region", "must be positive (orifice diameters)");
+    require(s.rest_window > 0, dis, "rest_window", "must be positive (seconds)");
+    require(s.rest_speed >= 0, dis, "rest_speed", "must be >= 0 (m/s; 0: no early clog)");
+    require(s.rest_speed <= s.clog_speed, dis, "rest_speed",
+            "must not exceed clog_speed (at rest is stricter than the window's test)");
+    require(s.rest_window <= s.clog_window, dis, "rest_window", "must not exceed clog_window");
     require(s.discharge_time_limit > s.clog_window, dis, "time_limit",
             "must be longer than the clog window");
 

@@ -37,6 +37,8 @@ struct ReplicaResult {
     int64_t particles_remaining = 0;
     int64_t steps = 0;
     Real wall_seconds = 0;
+    int64_t rest_avalanche_size = -1;  ///< exits when the early clog rule first held (-1: never)
+    Real rest_time = -1;               ///< that moment, after opening [s]
 };
 
 }  // namespace hopper

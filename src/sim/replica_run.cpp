@@ -48,6 +48,9 @@ StageRules make_stage_rules(const SceneDesc& scene, const SimParams& params) {
     r.settle_max_time = scene.settle_max_time;
     r.clog_window = scene.clog_window;
     r.clog_speed = scene.clog_speed;
+    r.rest_window = scene.rest_window;
+    r.rest_speed = scene.rest_speed;
+    r.stop_at_rest = scene.stop_at_rest;
     r.discharge_time_limit = scene.discharge_time_limit;
     r.energy_unit = params.energy_unit;
     return r;
@@ -210,6 +213,10 @@ ReplicaResult make_result(const StageState& s, Real dt, uint64_t seed, int64_t r
         r.avalanche_size = s.counters.exits - s.exits_at_open;
         if (s.reason == EndReason::Clogged)
             r.clog_time = (std::max(s.counters.last_exit_step, s.open_step) - s.open_step) * dt;
+        if (s.rest_step >= 0) {
+            r.rest_avalanche_size = s.rest_exits;
+            r.rest_time = (s.rest_step - s.open_step) * dt;
+        }
     } else {
         r.settle_time = (s.counters.step - pour_end) * dt;
     }

@@ -27,6 +27,8 @@ struct StageState {
     bool baffle_closed = true;
     bool settled = false;
     EndReason reason = EndReason::None;
+    int64_t rest_step = -1;        ///< first check at which the early clog rule held
+    int64_t rest_exits = -1;       ///< exits since opening then
 };
 
 /// The scene's stage rules (study.md "Procedure of one replica"), derived once.
@@ -39,6 +41,9 @@ struct StageRules {
     Real settle_max_time = 0;
     Real clog_window = 0;
     Real clog_speed = 0;
+    Real rest_window = 0;      ///< the early clog rule: no exit for this long ...
+    Real rest_speed = 0;       ///< ... and everything near the orifice slower (0: off)
+    bool stop_at_rest = true;  ///< end at the early rule (false: record it, wait clog_window)
     Real discharge_time_limit = 0;
     Real energy_unit = 0;            ///< of Observation::kinetic_energy [J]
 };
@@ -52,8 +57,8 @@ struct StageDecision {
 /// One check of the stage machine, from totals over the whole replica (all ranks): pour
 /// (insert the next layer when the plane is clear) -> settle (kinetic energy per particle below
 /// the threshold, or the time limit) -> discharge until the first clog (no exit for clog_window
-/// and everything near the orifice slower than clog_speed), the funnel empties, or the time
-/// limit. `layers_left` counts the pour layers not yet inserted. The CPU stage machine and the
+/// and everything near the orifice slower than clog_speed; or, earlier, no exit for rest_window
+/// and everything there slower than rest_speed), the funnel empties, or the time limit. `layers_left` counts the pour layers not yet inserted. The CPU stage machine and the
 /// CUDA backend's device-side one both call this, so they take the same decisions.
 HOPPER_HD inline StageDecision stage_update(const StageRules& r, StageState& s,
                                             const Observation& o, int64_t layers_left) {
@@ -99,6 +104,18 @@ HOPPER_HD inline StageDecision stage_update(const StageRules& r, StageState& s,
             }
             const int64_t last = s.counters.last_exit_step;
             const int64_t quiet_since = last > s.open_step ? last : s.open_step;
+            // the early rule: once no grain has left for rest_window and the clog region is
+            // at rest, the clog is certain (docs/model.md §7); its first verdict is recorded
+            const bool rested = (step - quiet_since) * r.dt >= r.rest_window &&
+                                o.max_speed_near_orifice < r.rest_speed;
+            if (rested && s.rest_step < 0) {
+                s.rest_step = step;
+                s.rest_exits = s.counters.exits - s.exits_at_open;
+                if (r.stop_at_rest) {
+                    finish(EndReason::Clogged);
+                    break;
+                }
+            }
             const bool silent = (step - quiet_since) * r.dt >= r.clog_window;
             if (silent && o.max_speed_near_orifice < r.clog_speed) {
                 finish(EndReason::Clogged);
