@@ -111,6 +111,7 @@ add_library(hopper_core STATIC
   src/io/study_file.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp
+  src/sim/shared_packs.cpp
   src/sim/closed_energy_watchdog.cpp
   src/sim/progress.cpp
   src/io/hdf5_handle.cpp

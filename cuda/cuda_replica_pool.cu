@@ -11,6 +11,7 @@
 #include "sim/closed_energy_watchdog.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_run.hpp"
+#include "sim/shared_packs.hpp"
 
 namespace hopper {
 
@@ -36,35 +37,63 @@ public:
              const Suspension* suspension) override {
         const int R = m_engine.slots();
         std::vector<int64_t> job_of(R, -1);
+        std::vector<bool> pouring_pack(R, false);  // the slot pours its job's shared pack
         std::vector<double> wall_before(R, 0);  // seconds spent on a slot's job before a resume
         std::vector<Clock::time_point> started(R, Clock::now());
         std::vector<bool> taken(jobs.size(), false);
         std::vector<ClosedEnergyWatchdog> energy(R, ClosedEnergyWatchdog(m_base, m_params.energy_unit));
-        std::size_t next = 0;
+        SharedPacks packs(jobs);
+        m_pours = 0;
+        std::size_t next = 0;  // jobs before it are all taken
         int busy = 0;
-        auto fill = [&](int s) {
-            while (next < jobs.size() && taken[next]) ++next;
-            if (next >= jobs.size()) return;
-            if (suspension && !suspension->admits(jobs[next].configuration)) return;  // draining
-            start(s, jobs[next]);
-            energy[s].reset();
-            taken[next] = true;
-            job_of[s] = static_cast<int64_t>(next++);
-            wall_before[s] = 0;
+        auto occupy = [&](int s, std::size_t k, double before) {
+            taken[k] = true;
+            job_of[s] = static_cast<int64_t>(k);
+            wall_before[s] = before;
             started[s] = Clock::now();
+            energy[s].reset();
             ++busy;
         };
+        // a slot takes the first job it can start: its own pour, the pour of its shared pack,
+        // or the opening of a settled pack (a job whose pack another slot pours waits)
+        auto fill = [&](int s) {
+            while (next < jobs.size() && taken[next]) ++next;
+            for (std::size_t k = next; k < jobs.size(); ++k) {
+                if (taken[k]) continue;
+                const ReplicaJob& job = jobs[k];
+                const SharedPacks::Need need = packs.need(job);
+                if (need == SharedPacks::Need::Wait) continue;
+                if (suspension && !suspension->admits(job.configuration)) return;  // draining
+                if (need == SharedPacks::Need::Open) {
+                    occupy(s, k, 0);
+                    wall_before[s] = open(s, job, packs);
+                    return;
+                }
+                if (need == SharedPacks::Need::Pour) packs.pouring(job);
+                ++m_pours;
+                start(s, job.pack_scene ? *job.pack_scene : *job.scene, job.replica);
+                pouring_pack[s] = job.pack_scene != nullptr;
+                occupy(s, k, 0);
+                return;
+            }
+        };
+        std::vector<cuda::SlotStatus> status;
         if (suspension && suspension->resume) {
             busy = resume(*suspension->resume, jobs, job_of, wall_before, taken);
-            for (int s = 0; s < R; ++s)
-                if (job_of[s] < 0) fill(s);
-        } else {
-            for (int s = 0; s < R; ++s) fill(s);
+            m_engine.read_status(status);
+            for (int s = 0; s < R; ++s) {
+                if (job_of[s] < 0) continue;
+                const ReplicaJob& job = jobs[job_of[s]];
+                pouring_pack[s] = job.pack_scene && status[s].stage.stage != Stage::Discharge;
+                if (pouring_pack[s]) packs.pouring(job);
+                else if (job.pack_scene) packs.release(job);  // opened before the suspension
+            }
         }
+        for (int s = 0; s < R; ++s)
+            if (job_of[s] < 0) fill(s);
         // host reads about every 1000 steps, on the check grid
         const int64_t every = m_base.check_every;
         const int64_t between_reads = every * std::max<int64_t>(1, (1000 + every - 1) / every);
-        std::vector<cuda::SlotStatus> status;
         while (busy > 0) {
             if (suspension && suspension->requested && suspension->requested()) {
                 suspension->save(image(jobs, job_of, wall_before, started));
@@ -78,6 +107,15 @@ public:
                 watchdog(status[s], job, energy[s]);
                 if (status[s].running) continue;
                 const std::chrono::duration<double> wall = Clock::now() - started[s];
+                if (pouring_pack[s]) {  // the pack settled: keep it, and open it for this job
+                    ReplicaSnapshot pack{status[s].stage, {}};
+                    m_engine.store_slot(s, pack.state.particles, pack.state.rows);
+                    packs.settled(job, std::move(pack), wall_before[s] + wall.count());
+                    pouring_pack[s] = false;
+                    started[s] = Clock::now();
+                    wall_before[s] = open(s, job, packs);
+                    continue;
+                }
                 const ReplicaResult r = make_result(status[s].stage, job.scene->time_step,
                                                     job.scene->seed, job.replica,
                                                     status[s].last.in_funnel,
@@ -85,12 +123,15 @@ public:
                 job_of[s] = -1;
                 --busy;
                 on_result(job, r);
-                fill(s);
             }
+            for (int s = 0; s < R; ++s)  // after the packs that settled: waiting jobs may start
+                if (job_of[s] < 0) fill(s);
         }
         // drained with jobs left (a wall-time budget): nothing in flight to save
         return std::find(taken.begin(), taken.end(), false) == taken.end();
     }
+
+    int64_t pours() const override { return m_pours; }
 
     void load_all(const SimState& state, bool baffle_closed) override {
         const int R = m_engine.slots();
@@ -105,9 +146,27 @@ public:
     }
 
 private:
-    /// Puts a job into slot s: its funnel and stage rules, then its whole pour plan.
-    void start(int s, const ReplicaJob& job) {
-        const SceneDesc& scene = *job.scene;
+    /// Puts replica `replica` of `scene` into slot s: its funnel and stage rules, then its
+    /// whole pour plan.
+    void start(int s, const SceneDesc& scene, uint32_t replica) {
+        configure(s, scene);
+        m_engine.start_replica(s, Pourer(scene, replica).plan());
+    }
+
+    /// Slot s opens the settled pack of `job` for the job's own configuration: the state a
+    /// fresh replica has at its opening. Returns the job's share of the pack's wall time.
+    double open(int s, const ReplicaJob& job, SharedPacks& packs) {
+        double share = 0;
+        const ReplicaSnapshot pack = packs.take(job, share);
+        configure(s, *job.scene);
+        m_engine.continue_replica(s, pack.state, open_pack(pack.stage),
+                                  Pourer(*job.scene, job.replica).plan().layers());
+        m_engine.set_baffle(s, false);  // the baffle's contacts of this orifice go
+        return share;
+    }
+
+    /// The funnel and stage rules of `scene` for slot s (a scene the pool can hold).
+    void configure(int s, const SceneDesc& scene) {
         const SimParams p = make_sim_params(scene);
         const bool same = derive_features(scene).describe() == m_features.describe() &&
                           p.dt == m_params.dt && p.capacity == m_params.capacity &&
@@ -129,7 +188,6 @@ private:
         c.observe_radius = p.observe_radius;
         c.rules = make_stage_rules(scene, p);
         m_engine.set_config(s, c);
-        m_engine.start_replica(s, Pourer(scene, job.replica).plan());
     }
 
     /// The replicas in flight: each slot's job and the whole engine.
@@ -201,6 +259,7 @@ private:
     }
 
     const SceneDesc& m_base;
+    int64_t m_pours = 0;
     Features m_features;
     SimParams m_params;
     cuda::DeviceEngine<FS> m_engine;

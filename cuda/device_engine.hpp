@@ -11,6 +11,7 @@
 #include "cuda/device_buffer.hpp"
 #include "cuda/device_layout.hpp"
 #include "model/sim_params.hpp"
+#include "sim/backend.hpp"
 #include "sim/local_state.hpp"
 #include "sim/pour.hpp"
 #include "state/particle_store.hpp"
@@ -66,6 +67,9 @@ public:
     /// Device-driven slot: the replica's whole pour plan enters the slot (the first batch
     /// active, the others pending) and its stage machine starts.
     void start_replica(int slot, const PourPlan& plan);
+    /// Device-driven slot from a stored replica: its particles and rows (as load_slot) and
+    /// its stage state, the pour complete (all `layers` batches in): a shared pack's opening.
+    void continue_replica(int slot, const SimState& state, const StageState& stage, int64_t layers);
     /// Copies every slot's status block to `out` (waits for the device).
     void read_status(std::vector<SlotStatus>& out);
 

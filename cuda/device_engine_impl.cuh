@@ -1206,6 +1206,19 @@ void DeviceEngine<FS>::start_replica(int slot, const PourPlan& plan) {
 }
 
 template <class FS>
+void DeviceEngine<FS>::continue_replica(int slot, const SimState& state, const StageState& stage,
+                                        int64_t layers) {
+    load_slot(slot, state.particles, state.rows, stage.counters, stage.baffle_closed);
+    SlotStatus st;
+    st.stage = stage;
+    st.layers = st.layers_in = layers;
+    st.running = 1;
+    st.device_stages = 1;
+    m_status.upload(&st, 1, slot, m_stream);
+    synchronize();
+}
+
+template <class FS>
 void DeviceEngine<FS>::read_status(std::vector<SlotStatus>& out) {
     out.resize(m_slots);
     m_status.download(out.data(), out.size(), 0, m_stream);

@@ -1,6 +1,8 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,15 @@ inline std::string study_particles_yaml(double restitution) {
            "  poisson_ratio: 0.25\n  friction: 0.2\n  restitution: " +
            std::to_string(restitution) + "\n";
 }
+
+/// A whole text file, and a text written to a file.
+inline std::string read_file(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+inline void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 /// A scene from YAML text (parsed and validated like a file).
 inline SceneDesc scene(const std::string& yaml) { return parse_scene(yaml, "<test>"); }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -126,10 +127,26 @@ int study_command(const StudyOptions& o) {
     if (writer && !file.rows().empty())
         fmt::print(stderr, "resuming {}: {} replicas already done\n", out, file.rows().size());
 
+    // Configurations that share their settled packs (two or more with one pack key).
+    std::map<std::string, std::vector<const StudyConfiguration*>> by_pack;
+    for (const StudyConfiguration& c : st.configurations)
+        if (!c.pack_key.empty()) by_pack[c.pack_key].push_back(&c);
+    std::map<int, std::pair<const SceneDesc*, int>> pack_of;  // configuration -> (scene, group)
+    int pack_groups = 0;
+    for (const auto& [key, members] : by_pack) {
+        if (members.size() < 2) continue;
+        for (const StudyConfiguration* c : members) pack_of[c->index] = {&members.front()->pack_scene, pack_groups};
+        ++pack_groups;
+    }
+    if (writer && pack_groups > 0 && !o.quiet)
+        fmt::print(stderr, "shared packs: {} configurations open the same settled pack per replica "
+                   "(flat bottom, only the orifice or the discharge differs)\n", pack_of.size());
+
     // The replicas not done yet. Replica-major order (replica 0 of every configuration, then
     // replica 1, ...) keeps a partial study balanced over its configurations; each replica
     // belongs to rank (its index in that order) mod ranks, whatever is done already, so a
-    // resumed rank gets back the replicas it had in flight.
+    // resumed rank gets back the replicas it had in flight. With shared packs the replica
+    // index alone deals them, so that a pack's configurations are on one rank.
     std::map<std::string, std::vector<ReplicaJob>> groups;  // by replica pool
     std::vector<std::string> group_order;
     std::map<const SceneDesc*, int> config_of;
@@ -137,11 +154,16 @@ int study_command(const StudyOptions& o) {
     for (int64_t r = 0; r < st.replicas; ++r) {
         for (const StudyConfiguration& c : st.configurations) {
             config_of[&c.scene] = c.index;
-            if (index++ % comm.size() != comm.rank()) continue;
+            const int64_t dealt = pack_groups > 0 ? r : index;
+            ++index;
+            if (dealt % comm.size() != comm.rank()) continue;
             if (file.done(c.index, r)) continue;
             const std::string key = pool_key(c.scene);
             if (!groups.count(key)) group_order.push_back(key);
-            groups[key].push_back({&c.scene, static_cast<uint32_t>(r), c.index});
+            ReplicaJob job{&c.scene, static_cast<uint32_t>(r), c.index};
+            if (const auto it = pack_of.find(c.index); it != pack_of.end())
+                std::tie(job.pack_scene, job.pack_group) = it->second;
+            groups[key].push_back(job);
         }
     }
 

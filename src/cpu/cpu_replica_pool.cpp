@@ -1,7 +1,10 @@
 #include <chrono>
 
+#include <optional>
+
 #include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
+#include "sim/shared_packs.hpp"
 
 namespace hopper {
 
@@ -29,6 +32,8 @@ public:
         if (resumed < jobs.size()) order.push_back(resumed);
         for (std::size_t k = 0; k < jobs.size(); ++k)
             if (k != resumed) order.push_back(k);
+        SharedPacks packs(jobs);
+        m_pours = 0;
 
         for (const std::size_t k : order) {
             const ReplicaJob& job = jobs[k];
@@ -38,33 +43,44 @@ public:
             }
             if (k != resumed && suspension && !suspension->admits(job.configuration))
                 return false;  // drained: a wall-time budget that this replica would outlast
-            const SceneDesc& scene = *job.scene;
-            ReplicaRun run(scene, make_cpu_backend(derive_features(scene), make_sim_params(scene)),
-                           job.replica);
-            double before = 0;  // wall seconds spent before the suspension
-            if (k == resumed) {
-                run.restore(image->replicas[0].stage, image->replicas[0].state);
-                before = image->slots[0].wall_seconds;
+            const ReplicaSnapshot* from = k == resumed ? &image->replicas[0] : nullptr;
+            double before = k == resumed ? image->slots[0].wall_seconds : 0;  // spent earlier
+            // a job of a pack group opens its group's pack, pouring it first if nobody has
+            // (a suspended job still in its pour and settling continues the pack's)
+            std::optional<ReplicaSnapshot> opened;
+            const bool discharging_when_saved = from && from->stage.stage == Stage::Discharge;
+            if (job.pack_scene && discharging_when_saved) {
+                packs.release(job);  // it opened its pack before the suspension
+            } else if (job.pack_scene) {
+                if (packs.need(job) != SharedPacks::Need::Open) {
+                    packs.pouring(job);
+                    ++m_pours;
+                    ReplicaSnapshot pack;
+                    double pour_wall = 0;
+                    if (!run_one(job, *job.pack_scene, from, before, suspension, pack, pour_wall))
+                        return false;
+                    packs.settled(job, std::move(pack), pour_wall);
+                    before = 0;
+                }
+                double share = 0;
+                opened = packs.take(job, share);
+                before += share;
+                from = &*opened;
+            } else if (!from) {
+                ++m_pours;
             }
-            const Clock::time_point start = Clock::now();
-            RunHooks hooks;
-            if (suspension && suspension->requested)
-                hooks.suspend = [&](const StageState& stage, const Backend& backend) {
-                    if (!suspension->requested()) return false;
-                    const std::chrono::duration<double> wall = Clock::now() - start;
-                    PoolImage out{name(), {{job.configuration, job.replica, before + wall.count()}}, {}, {}};
-                    out.replicas.push_back({stage, {}});
-                    backend.store(out.replicas[0].state);
-                    suspension->save(out);
-                    return true;
-                };
-            ReplicaResult row = run.run(hooks);
-            if (run.stage().stage != Stage::Done) return false;
-            row.wall_seconds += before;
+            ReplicaSnapshot end;
+            double wall = 0;
+            if (!run_one(job, *job.scene, from, before, suspension, end, wall, opened.has_value()))
+                return false;
+            ReplicaResult row = make_result(end.stage, job.scene->time_step, job.scene->seed,
+                                            job.replica, m_last_in_funnel, wall);
             on_result(job, row);
         }
         return true;
     }
+
+    int64_t pours() const override { return m_pours; }
 
     void load_all(const SimState& state, bool baffle_closed) override {
         m_backends.clear();
@@ -81,6 +97,40 @@ public:
     }
 
 private:
+    /// Runs one replica of `scene` (from the snapshot `from`, else from its pour; with
+    /// `open_pack`, `from` is a shared pack that it opens) to its end
+    /// and leaves its final stage state and particles in `end`, the wall seconds in `wall`
+    /// (with `before`); false when the pool was asked to suspend (the image is saved).
+    bool run_one(const ReplicaJob& job, const SceneDesc& scene, const ReplicaSnapshot* from,
+                 double before, const Suspension* suspension, ReplicaSnapshot& end, double& wall,
+                 bool open_pack = false) {
+        ReplicaRun run(scene, make_cpu_backend(derive_features(scene), make_sim_params(scene)),
+                       job.replica);
+        if (from && open_pack) run.open_settled(*from);
+        else if (from) run.restore(from->stage, from->state);
+        const Clock::time_point start = Clock::now();
+        auto seconds = [&] { return before + std::chrono::duration<double>(Clock::now() - start).count(); };
+        RunHooks hooks;
+        if (suspension && suspension->requested)
+            hooks.suspend = [&](const StageState& stage, const Backend& backend) {
+                if (!suspension->requested()) return false;
+                PoolImage out{name(), {{job.configuration, job.replica, seconds()}}, {}, {}};
+                out.replicas.push_back({stage, {}});
+                backend.store(out.replicas[0].state);
+                suspension->save(out);
+                return true;
+            };
+        const ReplicaResult row = run.run(hooks);
+        if (run.stage().stage != Stage::Done) return false;
+        end.stage = run.stage();
+        run.backend().store(end.state);
+        m_last_in_funnel = row.particles_remaining;
+        wall = seconds();
+        return true;
+    }
+
+    int64_t m_pours = 0;
+    int64_t m_last_in_funnel = 0;
     Features m_features;
     SimParams m_params;
     int m_slots;

@@ -19,6 +19,10 @@ struct ReplicaJob {
     const SceneDesc* scene = nullptr;
     uint32_t replica = 0;
     int configuration = 0;  ///< the job's configuration in a study (names it in a PoolImage)
+    /// A shared pack (sim/shared_packs.hpp): the scene that pours and settles the pack of the
+    /// job's group (the job's scene without its discharge), or null for a replica's own pour.
+    const SceneDesc* pack_scene = nullptr;
+    int pack_group = -1;
 };
 
 /// The index in `jobs` of the job a saved slot of a PoolImage held; RunError when it is not
@@ -52,6 +56,9 @@ public:
     /// (no stage machine) and returns once the steps are done.
     virtual void load_all(const SimState& state, bool baffle_closed) = 0;
     virtual void advance_all(int64_t steps) = 0;
+
+    /// Pours the last run() did: one per replica, or one per shared pack.
+    virtual int64_t pours() const = 0;
 };
 
 }  // namespace hopper

@@ -72,9 +72,17 @@ ReplicaRun::ReplicaRun(const SceneDesc& scene, std::unique_ptr<Backend> backend,
 void ReplicaRun::restore(const StageState& stage, const SimState& state) {
     m_stage = stage;
     m_layers_in = m_plan.layers_in(stage.inserted);
+    // the baffle as it was, set before the state is loaded: an opening here must not drop the
+    // histories of the restored contacts (a grain over the orifice now touches the rim)
     m_backend->set_baffle(true);
-    m_backend->load(state);
     m_backend->set_baffle(stage.baffle_closed);
+    m_backend->load(state);
+}
+
+void ReplicaRun::open_settled(const ReplicaSnapshot& pack) {
+    restore(pack.stage, pack.state);
+    m_stage = open_pack(pack.stage);
+    m_backend->set_baffle(false);  // the baffle's contacts of this scene's orifice go
 }
 
 void ReplicaRun::insert_next_layer() {

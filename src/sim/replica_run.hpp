@@ -8,6 +8,7 @@
 #include "sim/backend.hpp"
 #include "sim/closed_energy_watchdog.hpp"
 #include "sim/comm.hpp"
+#include "sim/pool_image.hpp"
 #include "sim/stage_machine.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_result.hpp"
@@ -39,6 +40,9 @@ public:
 
     /// Continues from a checkpoint instead of the beginning.
     void restore(const StageState& stage, const SimState& state);
+    /// Continues from a shared pack (sim/shared_packs.hpp), the state at the end of the
+    /// settling of the pack scene: opens the baffle as a fresh replica of this scene would.
+    void open_settled(const ReplicaSnapshot& pack);
 
     /// Runs to the end; returns the result row.
     ReplicaResult run(const RunHooks& hooks = {});

@@ -48,6 +48,24 @@ struct StageRules {
     Real energy_unit = 0;            ///< of Observation::kinetic_energy [J]
 };
 
+/// The baffle opens at the current step: the stage state of the discharge (stage_update's
+/// decision, and the opening of a shared pack, sim/shared_packs.hpp).
+HOPPER_HD inline void open_baffle_stage(StageState& s) {
+    s.baffle_closed = false;
+    s.open_step = s.counters.step;
+    s.exits_at_open = s.counters.exits;
+    s.stage = Stage::Discharge;
+}
+
+/// The stage state of a fresh replica at its opening, from that of a shared pack at the end of
+/// its settling (the pack scene ends there with StagesDone): what stage_update leaves.
+HOPPER_HD inline StageState open_pack(const StageState& settled) {
+    StageState s = settled;
+    s.reason = EndReason::None;
+    open_baffle_stage(s);
+    return s;
+}
+
 /// What the caller must do after a stage update.
 struct StageDecision {
     bool insert_layer = false;  ///< append the next pour layer
@@ -70,10 +88,7 @@ HOPPER_HD inline StageDecision stage_update(const StageRules& r, StageState& s,
     };
     auto open = [&] {
         d.open_baffle = true;
-        s.baffle_closed = false;
-        s.open_step = step;
-        s.exits_at_open = s.counters.exits;
-        s.stage = Stage::Discharge;
+        open_baffle_stage(s);
     };
     switch (s.stage) {
         case Stage::Pour:

@@ -41,6 +41,23 @@ void set_key(YAML::Node root, const std::string& key, const std::string& value) 
     }
 }
 
+/// The configuration's pack: with a flat smooth bottom and the baffle closed (one plane) the
+/// pour and the settling do not depend on the orifice or on the discharge keys, so the key is
+/// the configured scene without them; a cone or a rough floor (whose geometry or glued spheres
+/// follow the orifice) pours its own.
+void set_pack(StudyConfiguration& cfg, const YAML::Node& scene) {
+    const SceneDesc& s = cfg.scene;
+    if (s.has_cone() || s.rough_floor || !s.run_settle || !s.run_discharge) return;
+    YAML::Node fill = YAML::Clone(scene);
+    fill.remove("discharge");
+    if (fill["funnel"].IsMap()) fill["funnel"].remove("orifice_diameter");
+    YAML::Emitter emit;
+    emit << fill;
+    cfg.pack_key = emit.c_str();
+    cfg.pack_scene = s;
+    cfg.pack_scene.run_discharge = false;
+}
+
 }  // namespace
 
 std::string pool_key(const SceneDesc& s) {
@@ -74,6 +91,7 @@ StudyDesc parse_study(const std::string& text, const std::string& path) {
     const int64_t seed = top.integer("seed", 1);
     if (seed < 0) top.fail("seed", "must be >= 0");
     st.seed = static_cast<uint64_t>(seed);
+    st.shared_pack = top.boolean("shared_pack", true);
     YAML::Node sweep = top.raw("sweep");
     top.reject_unknown_keys();
 
@@ -135,6 +153,7 @@ StudyDesc parse_study(const std::string& text, const std::string& path) {
             const int line = lists.empty() ? top.line_of("scene") : lines[0];
             throw SceneError(path, line, fmt::format("configuration {} ({}): {}", c, cfg.label, e.what()));
         }
+        if (st.shared_pack) set_pack(cfg, scene);
         st.configurations.push_back(std::move(cfg));
     }
     return st;

@@ -15,6 +15,11 @@ struct StudyConfiguration {
     std::vector<std::pair<std::string, std::string>> values;  ///< swept key, value as written
     std::string label;  ///< "funnel.orifice_diameter = 3 d, funnel.cone_angle = 30"
     SceneDesc scene;    ///< validated; its text is the configured scene file
+    /// Configurations with the same non-empty key pour and settle the same pack (a flat
+    /// smooth bottom, differing at most in the orifice and the discharge keys), which
+    /// pack_scene (the scene without its discharge stage) makes (sim/shared_packs.hpp).
+    std::string pack_key;
+    SceneDesc pack_scene;
 };
 
 /// A study file (input/STUDY_SCHEMA.md): a base scene, the sweep (lists of values of any
@@ -26,6 +31,7 @@ struct StudyDesc {
     std::string scene_path;  ///< the base scene (relative paths: to the study file)
     int64_t replicas = 0;
     uint64_t seed = 1;
+    bool shared_pack = true;  ///< configurations with the same pack_key share their packs
     std::vector<std::string> keys;
     std::vector<StudyConfiguration> configurations;
 };

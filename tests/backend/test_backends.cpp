@@ -1,6 +1,7 @@
 // One test body for every backend (design.md "Tests"): each test runs on the CPU backend and,
 // in a CUDA build, on the CUDA backend, and compares with the CPU reference.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "backend_fixture.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/replica_run.hpp"
+#include "study/study.hpp"
 #include "test_support.hpp"
 
 using namespace hopper;
@@ -197,6 +199,52 @@ TEST_P(BackendTest, PoolRowsDependOnlyOnTheReplica) {
     auto single = make_replica_pool(kind(), s, 1);
     single->run({jobs[2]}, [&](const ReplicaJob&, const ReplicaResult& r) { test::expect_same_row(r, rows[2]); });
     for (uint32_t r = 0; r < 2; ++r) test::expect_same_row(rows[r], cpu_row(s, r));
+}
+
+// An orifice sweep on a flat bottom pours and settles each replica once and opens that pack at
+// every orifice (sim/shared_packs.hpp): its rows are those of fresh pours, bit for bit, with
+// half the pours. The configurations come from a study file, which finds the shared pack.
+TEST_P(BackendTest, SharedPackGivesTheRowsOfFreshPours) {
+    std::string text = test::read_file(HOPPER_SOURCE_DIR "/input/test_tiny_hopper.yaml");
+    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+             {"  height: 16 d", "  mode: lattice\n  height: 16 d"}, {"max_time: 0.3", "max_time: 0.02"},
+             {"time_limit: 1.0", "time_limit: 0.1"}, {"clog_window: 0.1", "clog_window: 0.02\n  rest_window: 0.01"}})
+        text.replace(text.find(from), from.size(), to);
+    const std::string dir = ::testing::TempDir();
+    test::write_file(dir + "/shared_pack_scene.yaml", text);
+    const StudyDesc st = parse_study("scene: shared_pack_scene.yaml\nreplicas: 2\nsweep:\n"
+                                     "  funnel.orifice_diameter: [2.4 d, 2.6 d]\n",
+                                     dir + "/shared_pack.yaml");
+    ASSERT_EQ(st.configurations.size(), 2u);
+    ASSERT_FALSE(st.configurations[0].pack_key.empty());
+    ASSERT_EQ(st.configurations[0].pack_key, st.configurations[1].pack_key);
+    std::vector<ReplicaJob> fresh, shared;
+    for (uint32_t r = 0; r < 2; ++r)
+        for (const StudyConfiguration& c : st.configurations) {
+            fresh.push_back({&c.scene, r, c.index});
+            shared.push_back({&c.scene, r, c.index, &st.configurations[0].pack_scene, 0});
+        }
+    auto run = [&](const std::vector<ReplicaJob>& jobs, int64_t& pours) {
+        std::map<std::pair<int, uint32_t>, ReplicaResult> rows;
+        auto pool = make_replica_pool(kind(), st.configurations[0].scene, 2);
+        pool->run(jobs, [&](const ReplicaJob& j, const ReplicaResult& r) { rows[{j.configuration, j.replica}] = r; });
+        pours = pool->pours();
+        return rows;
+    };
+    int64_t fresh_pours = 0, shared_pours = 0;
+    const auto a = run(fresh, fresh_pours), b = run(shared, shared_pours);
+    EXPECT_EQ(fresh_pours, 4);
+    EXPECT_EQ(shared_pours, 2);
+    ASSERT_EQ(a.size(), 4u);
+    ASSERT_EQ(b.size(), 4u);
+    int discharged = 0;
+    for (const auto& [key, row] : a) {
+        SCOPED_TRACE(fmt::format("configuration {} replica {}", key.first, key.second));
+        test::expect_same_row(b.at(key), row);
+        EXPECT_EQ(b.at(key).rest_avalanche_size, row.rest_avalanche_size);
+        discharged += row.avalanche_size > 0;
+    }
+    EXPECT_GT(discharged, 0) << "no grain left: the test opens nothing";
 }
 
 // A pool stopped mid-replica hands over an image of its replicas in flight (here through the

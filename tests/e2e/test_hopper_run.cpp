@@ -128,12 +128,42 @@ TEST(HopperRun, RestartFromCheckpointEqualsTheUninterruptedRun) {
         ASSERT_EQ(ck.stage.stage, wanted);
         ReplicaRun resumed(s, make_cpu_backend(derive_features(s), make_sim_params(s)));
         resumed.restore(ck.stage, ck.state);
+        // restoring an opened run keeps every wall spring (no second opening drops them)
+        SimState back;
+        resumed.backend().store(back);
+        EXPECT_TRUE(same_bits(back.particles.wall_history, ck.state.particles.wall_history));
         Finished again;
         again.result = resumed.run();
         resumed.backend().store(again.state);
         expect_identical(full, again);
     }
     std::filesystem::remove(path);
+}
+
+// Restoring a run whose baffle is already open does not open it a second time: the grains
+// over the orifice keep their springs (here those of a settled pile's baffle contacts, which a
+// second opening would clear).
+TEST(HopperRun, RestoringAnOpenedRunKeepsEverySpring) {
+    const SceneDesc s = test::lattice_pile();
+    test::Engine settle(s);
+    settle.advance(30000);
+    const SimState pile = settle.state();
+    const FunnelGeometry g = settle.params.funnel;
+    int springs_over_orifice = 0;
+    for (std::size_t i = 0; i < pile.particles.size(); ++i)
+        springs_over_orifice += over_orifice(g, pile.particles.position[i]) &&
+                                norm(pile.particles.wall_history[i * kWallSlots + kWallBottom]) > 0;
+    ASSERT_GT(springs_over_orifice, 0);
+    StageState opened;
+    opened.stage = Stage::Discharge;
+    opened.counters.step = 30000;
+    opened.pour_end_step = opened.open_step = 30000;
+    opened.baffle_closed = false;
+    ReplicaRun run(s, make_cpu_backend(derive_features(s), make_sim_params(s)));
+    run.restore(opened, pile);
+    SimState back;
+    run.backend().store(back);
+    EXPECT_TRUE(same_bits(back.particles.wall_history, pile.particles.wall_history));
 }
 
 TEST(HopperRun, CheckpointOfAnotherSceneIsRefused) {
