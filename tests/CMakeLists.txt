@@ -139,6 +139,11 @@ if(HOPPER_PYTHON)
   hopper_tool_test(tools_repose_recovers_crater_angles repose)
   hopper_tool_test(tools_beverloo_recovers_known_law beverloo)  # phi, C, k, the exponent
   hopper_tool_test(tools_trim_run_keeps_what_the_tools_read trim_run)
+  # the two-population model: known parameters recovered, verdicts, a broken estimator caught
+  add_test(NAME tools_mixture_recovers_known_populations
+           COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py
+                   ${PROJECT_SOURCE_DIR}/tools/report ${CMAKE_CURRENT_BINARY_DIR}/tools_mixture)
+  set_tests_properties(tools_mixture_recovers_known_populations PROPERTIES LABELS tools)
   # the smoke study end to end, killed with SIGKILL and resumed
   add_test(NAME study_smoke_resume
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_resume.py

@@ -177,7 +177,7 @@ def load(paths, prefix_only=True):
             for c in f["configurations"][...]:
                 k = int(c["index"])
                 label = f["scenes"][str(k)].attrs["label"]
-                configs[k] = dict(index=k, D=c["orifice_diameter"] / c["diameter"],
+                configs[k] = dict(index=k, D=c["orifice_diameter"] / c["diameter"], d=float(c["diameter"]),
                                   theta=float(c["cone_angle"]), N=int(c["particles"]),
                                   label=label.decode() if isinstance(label, bytes) else str(label),
                                   set_aside=0)
