@@ -1,26 +1,19 @@
-"""The particles and funnel of the scene stored in a hopper results file (its `scene_text`
-attribute), in metres, and its snapshot of the settled bed: the shared reading of
-tools/repose, tools/beverloo and tools/trim_run. Lengths in the
-scene are metres or "<x> d" (particle diameters); the defaults are input/SCHEMA.md's."""
-import yaml
-
-
-def length(value, d):
-    """A scene length: metres, or "<x> d" in particle diameters."""
-    if isinstance(value, str) and value.strip().endswith("d"):
-        return float(value.strip()[:-1]) * d
-    return float(value)
+"""The particles and funnel of a hopper results file, from the attributes hopper writes there
+(particle_diameter, particle_count, funnel_diameter, orifice_diameter, ...: metres), and its
+snapshot of the settled bed: the shared reading of tools/repose, tools/beverloo and
+tools/trim_run."""
 
 
 def scene_funnel(f):
-    """(d, count or None, cylinder radius, orifice radius) of the open results file f."""
-    scene = yaml.safe_load(f.attrs["scene_text"])
-    particles = scene["particles"]
-    d = float(particles["diameter"])
-    funnel = scene.get("funnel", {})
-    count = int(particles["count"]) if "count" in particles else None
-    return (d, count, length(funnel.get("diameter", "15 d"), d) / 2,
-            length(funnel.get("orifice_diameter", "3 d"), d) / 2)
+    """(d, count, cylinder radius, orifice radius) of the open results file f."""
+    a = f.attrs
+    missing = [k for k in ("particle_diameter", "particle_count", "funnel_diameter", "orifice_diameter")
+               if k not in a]
+    if missing:
+        raise SystemExit(f"{f.filename}: no {', '.join(missing)} attribute (written by hopper 0.2 and later; "
+                         "rerun the scene)")
+    return (float(a["particle_diameter"]), int(a["particle_count"]), float(a["funnel_diameter"]) / 2,
+            float(a["orifice_diameter"]) / 2)
 
 
 def opening_snapshot(f):

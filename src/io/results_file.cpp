@@ -128,6 +128,20 @@ std::vector<ReplicaResult> read_results(hid_t file) {
     return out;
 }
 
+void write_scene_attributes(hid_t obj, const SceneDesc& s) {
+    const std::pair<const char*, double> values[] = {
+        {"particle_diameter", s.diameter}, {"particle_density", s.density},
+        {"funnel_diameter", s.funnel_diameter}, {"orifice_diameter", s.orifice_diameter},
+        {"cone_angle", s.cone_angle_deg}, {"time_step", s.time_step},
+        {"young_modulus", s.particle.young_modulus}, {"young_modulus_scale", s.young_modulus_scale},
+        {"restitution", s.particle.restitution}, {"friction", s.particle.friction},
+        {"gravity", s.gravity}, {"exit_depth", s.exit_depth}, {"clog_window", s.clog_window},
+        {"time_limit", s.discharge_time_limit}};
+    for (const auto& [name, value] : values) h5_write_attribute(obj, name, value);
+    h5_write_attribute(obj, "particle_count", s.count);
+    h5_write_attribute(obj, "rough_floor", static_cast<int64_t>(s.rough_floor));
+}
+
 ResultsFile::ResultsFile(const std::string& path, const SceneDesc& scene, const Features& features,
                          bool reopen)
     : m_path(path) {
@@ -148,6 +162,7 @@ ResultsFile::ResultsFile(const std::string& path, const SceneDesc& scene, const 
     h5_write_string_attribute(m_file, "scene_path", scene.path);
     h5_write_string_attribute(m_file, "features", features.describe());
     h5_write_string_attribute(m_file, "program", "hopper " HOPPER_VERSION);
+    write_scene_attributes(m_file, scene);
     create_results_table(m_file);
     h5_check(H5Fflush(m_file, H5F_SCOPE_GLOBAL), "flush");
 }

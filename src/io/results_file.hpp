@@ -36,4 +36,10 @@ void create_results_table(hid_t file);
 void append_results(hid_t file, const std::vector<ReplicaResult>& rows);
 std::vector<ReplicaResult> read_results(hid_t file);
 
+/// The scene's geometry and parameters as attributes of `obj` (SI units), for the tools:
+/// particle_diameter, particle_density, particle_count, funnel_diameter, orifice_diameter,
+/// cone_angle (deg), rough_floor (0/1), time_step, young_modulus (after young_modulus_scale),
+/// young_modulus_scale, restitution, friction, gravity, exit_depth, clog_window, time_limit.
+void write_scene_attributes(hid_t obj, const SceneDesc& scene);
+
 }  // namespace hopper

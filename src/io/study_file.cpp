@@ -88,6 +88,7 @@ void write_configurations(hid_t file, const StudyDesc& st) {
         H5Handle g = h5_open_or_create_group(scenes, std::to_string(c.index));
         h5_write_string_attribute(g, "label", c.label);
         h5_write_string_attribute(g, "scene_text", c.scene.text);
+        write_scene_attributes(g, c.scene);
     }
 }
 

@@ -38,8 +38,8 @@ for D, falling in ((5, False), (6, False), (7, False), (8, False), (10, False), 
     x = np.column_stack([rho * np.cos(a), rho * np.sin(a), rng.uniform(0, height, n)])
     path = os.path.join(work, "beverloo_falling.h5" if falling else f"beverloo_D{D}.h5")
     with h5py.File(path, "w") as f:
-        f.attrs["scene_text"] = (f"particles:\n  count: {n}\n  diameter: 1.0e-3\nfunnel:\n  diameter: 30 d\n"
-                                 f"  orifice_diameter: {D} d\n")
+        f.attrs.update(particle_diameter=1e-3, particle_count=n, funnel_diameter=30e-3,
+                       orifice_diameter=D * 1e-3)
         f["discharge/time"] = t
         f["discharge/exits"] = out
         f["results"] = np.array([(0.2, 0.1)], dtype=[("pour_time", "f8"), ("settle_time", "f8")])

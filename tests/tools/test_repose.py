@@ -20,7 +20,6 @@ os.makedirs(work, exist_ok=True)
 rng = np.random.default_rng(11)
 d = 1e-3
 r_o, r_c = 3 * d, 15 * d
-scene = "particles:\n  diameter: 1.0e-3\nfunnel:\n  diameter: 30 d\n  orifice_diameter: 6 d\n"
 files = []
 for alpha in (18.0, 27.0):
     tan_a = math.tan(math.radians(alpha))
@@ -41,7 +40,7 @@ for alpha in (18.0, 27.0):
         x = np.vstack([floor, x + [0, 0, d]])
     path = os.path.join(work, f"crater_{alpha:g}.h5")
     with h5py.File(path, "w") as f:
-        f.attrs["scene_text"] = scene
+        f.attrs.update(particle_diameter=d, particle_count=grains, funnel_diameter=2 * r_c, orifice_diameter=2 * r_o)
         for step, pos in ((1000, x + [0, 0, 5 * d]), (2000, x)):  # the earlier one is not the crater
             g = f.create_group(f"snapshots/{step}")
             g["position"] = pos
