@@ -148,6 +148,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.path = path;
     s.text = text;
     if (!root.IsMap()) throw SceneError(path, 1, "a scene file must be a YAML mapping");
+    reject_duplicate_keys(root, path);
     YamlSection top(root, path, "", s.diameter);
 
     // particles first: the diameter is the unit of "<x> d" lengths everywhere else

@@ -46,6 +46,25 @@ Real parse_length(const std::string& text, Real diameter) {
                                 "or particle diameters (\"3 d\")");
 }
 
+void reject_duplicate_keys(const YAML::Node& node, const std::string& file, const std::string& where) {
+    if (node.IsSequence()) {
+        for (const YAML::Node& item : node) reject_duplicate_keys(item, file, where);
+        return;
+    }
+    if (!node.IsMap()) return;
+    std::map<std::string, int> seen;
+    for (const auto& kv : node) {
+        const std::string key = kv.first.as<std::string>();
+        const int line = kv.first.Mark().line + 1;
+        const std::string name = where.empty() ? key : where + "." + key;
+        if (const auto it = seen.find(key); it != seen.end())
+            throw SceneError(file, line, "'" + name + "' is given twice (lines " + std::to_string(it->second) +
+                                             " and " + std::to_string(line) + "); keep one");
+        seen.emplace(key, line);
+        reject_duplicate_keys(kv.second, file, name);
+    }
+}
+
 YamlSection::YamlSection(YAML::Node node, std::string file, std::string name, Real diameter)
     : m_node(std::move(node)), m_file(std::move(file)), m_name(std::move(name)), m_diameter(diameter) {
     if (m_node && !m_node.IsNull() && !m_node.IsMap())

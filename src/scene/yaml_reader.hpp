@@ -11,6 +11,10 @@
 
 namespace hopper {
 
+/// Refuses a key given twice in one mapping anywhere in the document (YAML readers keep one of
+/// the two silently): SceneError at the second, naming both lines.
+void reject_duplicate_keys(const YAML::Node& node, const std::string& file, const std::string& where = "");
+
 /// Reads one YAML mapping of a scene file, remembering which keys were read so that any key
 /// left over is reported as unknown (with the list of keys that section accepts). Every
 /// error names file:line. Lengths are a number in metres or a string "<x> d" (particle

@@ -17,7 +17,15 @@ void ProgressLine::update(const StageState& s, const Observation& obs) {
     if (!m_enabled) return;
     const auto now = std::chrono::steady_clock::now();
     if (m_start_step < 0) m_start_step = s.counters.step;
+    m_last_stage = s;
+    m_last_obs = obs;
+    m_seen = true;
     if (std::chrono::duration<double>(now - m_last).count() < m_interval) return;
+    print(s, obs);
+}
+
+void ProgressLine::print(const StageState& s, const Observation& obs) {
+    const auto now = std::chrono::steady_clock::now();
     m_last = now;
     const double wall = std::chrono::duration<double>(now - m_start).count();
     const double rate = (s.counters.step - m_start_step) / std::max(wall, 1e-9);
@@ -26,7 +34,7 @@ void ProgressLine::update(const StageState& s, const Observation& obs) {
     double left = 0;
     if (s.stage == Stage::Settle || s.stage == Stage::Pour)
         left += m_scene.settle_max_time - (s.pour_end_step >= 0 ? t - s.pour_end_step * dt : 0);
-    if (m_scene.run_discharge)
+    if (m_scene.run_discharge && s.stage != Stage::Done)
         left += m_scene.discharge_time_limit - (s.open_step >= 0 ? t - s.open_step * dt : 0);
     const double eta = std::max(left, 0.0) / dt / std::max(rate, 1e-9);
     const std::string line = fmt::format(
@@ -39,7 +47,10 @@ void ProgressLine::update(const StageState& s, const Observation& obs) {
 }
 
 void ProgressLine::finish() {
-    if (m_enabled && m_tty && m_printed) std::fprintf(stderr, "\n");
+    if (!m_enabled || !m_seen) return;
+    print(m_last_stage, m_last_obs);  // the end, whenever the last line was printed
+    if (m_tty) std::fprintf(stderr, "\n");
+    m_seen = false;
 }
 
 }  // namespace hopper

@@ -80,6 +80,7 @@ StudyDesc parse_study(const std::string& text, const std::string& path) {
         throw SceneError(path, e.mark.line + 1, std::string("not valid YAML: ") + e.msg);
     }
     if (!root.IsMap()) throw SceneError(path, 1, "a study file is a mapping (scene, replicas, seed, sweep)");
+    reject_duplicate_keys(root, path);
     YamlSection top(root, path, "", 1e-3);
     StudyDesc st;
     st.path = path;

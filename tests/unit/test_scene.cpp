@@ -66,6 +66,14 @@ TEST(Scene, UnknownKeyNamesTheKeyAndTheAcceptedOnes) {
     expect_error(replace(kBase, "  diameter: 10 d", "  diameter: 10 d\n  diamter: 3"), 6, "unknown key 'funnel.diamter'");
 }
 
+TEST(Scene, AKeyGivenTwiceIsRefusedWithBothLines) {
+    expect_error(kBase + "gravity: 9.81\ngravity: 1.0\n", 10, "'gravity' is given twice (lines 9 and 10)");
+    expect_error(kBase + "discharge:\n  clog_window: 0.3\ndischarge:\n  time_limit: 2\n", 11,
+                 "'discharge' is given twice (lines 9 and 11)");
+    expect_error(replace(kBase, "  diameter: 10 d", "  diameter: 10 d\n  diameter: 12 d"), 6,
+                 "'funnel.diameter' is given twice (lines 5 and 6)");
+}
+
 TEST(Scene, DecompositionMethodIsSlabsOrGraph) {
     expect_error(kBase + "decomposition:\n  method: metis\n", 10, "'metis' is not a decomposition");
     expect_error(kBase + "decomposition:\n  rebalance_every: -1\n", 10, "rebalance_every: must be >= 0");
