@@ -94,6 +94,7 @@ add_library(hopper_core STATIC
   src/scene/scene_loader.cpp
   src/scene/funnel_shape.cpp
   src/scene/rough_floor.cpp
+  src/scene/initial_overlaps.cpp
   src/model/features.cpp
   src/model/sim_params.cpp
   src/model/timestep_analysis.cpp
@@ -120,6 +121,7 @@ add_library(hopper_core STATIC
   src/io/snapshot_writer.cpp
   src/io/checkpoint.cpp
   src/io/pool_image_file.cpp
+  src/io/pack_file.cpp
   src/app/run_command.cpp
   src/app/info_command.cpp
   src/app/bench_command.cpp

@@ -40,13 +40,18 @@ int info_command(const std::string& path) {
                    s.time_step_rayleigh, s.time_step_given);
     if (s.young_modulus_scale != 1)
         fmt::print("  softening   young_modulus_scale {:g}: E = {:.4g} Pa (walls {:.4g} Pa); the time "
-                   "step {:.4e} s is scaled by {:g}^(-2/5) = {:.4f} to {:.4e} s (physics.md 8: t_c "
+                   "step {:.4e} s is scaled by {:g}^(-2/5) = {:.4f} to {:.4e} s (docs/model.md §6: t_c "
                    "goes as E^(-2/5))\n",
                    s.young_modulus_scale, s.particle.young_modulus, s.wall.young_modulus,
                    s.time_step_given, s.young_modulus_scale, std::pow(s.young_modulus_scale, -0.4),
                    s.time_step);
     fmt::print("{}", describe_timestep(s, analyse_timestep(s)));
     fmt::print("{}", describe_precision(analyse_precision(s)));
+    if (!s.pour_file.empty())
+        fmt::print("initial state {} particles from {}{}\n", s.count, s.pour_file,
+                   s.initial_overlaps.empty() ? ", none overlapping" : ": " + s.initial_overlaps);
+    else if (!s.initial_overlaps.empty())
+        fmt::print("initial state {}\n", s.initial_overlaps);
     const MemoryEstimate m = estimate_memory(s, f);
     fmt::print("memory estimate (CPU backend)\n"
                "  particles   {:.2f} MiB ({} B each)\n"

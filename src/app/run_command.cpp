@@ -221,6 +221,7 @@ int run_command(const RunOptions& o) {
                    scene.path, scene.time_step, ts.steps_per_collision,
                    std::min(ts.contact_time_pp, ts.contact_time_pw), ts.impact_speed);
     fmt::print(stderr, "{}", precision_warning(scene));
+    if (!scene.initial_overlaps.empty()) fmt::print(stderr, "note: {}: {}\n", scene.path, scene.initial_overlaps);
     if (o.checkpoint_every % scene.check_every != 0)
         throw RunError(fmt::format("--checkpoint-every {} must be a multiple of the scene's "
                                    "output.check_every ({})",

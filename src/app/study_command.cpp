@@ -116,6 +116,8 @@ int study_command(const StudyOptions& o) {
     const bool writer = comm.rank() == 0;
     if (writer)
         for (const StudyConfiguration& c : st.configurations) {
+            if (!c.scene.initial_overlaps.empty())
+                fmt::print(stderr, "note: {}: {}\n", c.scene.path, c.scene.initial_overlaps);
             const std::string warning = precision_warning(c.scene);
             if (!warning.empty()) {
                 fmt::print(stderr, "{}", warning);  // the first configuration that needs it says it

@@ -31,6 +31,7 @@ struct GivenParticle {
     Real diameter = 0;  ///< its own size; 0: particles.diameter
     Real density = 0;   ///< its own density; 0: particles.density
     int line = 0;  ///< scene-file line, for error messages
+    int64_t source_id = -1;  ///< its id in pour.file (pour.mode file), for error messages
 };
 
 /// Elastic and contact properties of one material.
@@ -84,7 +85,10 @@ struct SceneDesc {
     Real pour_speed = 0.5;           ///< mean downward initial speed [m/s]
     Real pour_speed_spread = 0.05;   ///< amplitude of the random velocity components [m/s]
     uint64_t seed = 1;
-    std::vector<GivenParticle> given;
+    std::vector<GivenParticle> given;   ///< pour.mode given, or read from pour.file
+    std::string pour_file;             ///< pour.mode file: the file the particles came from
+    Real overlap_tolerance = 1e-6;     ///< given particles may overlap by this much [m]
+    std::string initial_overlaps;      ///< how they overlap (scene/initial_overlaps.hpp)
 
     // settle
     Real settle_kinetic_energy = 0;  ///< threshold per particle [J]; 0 = derived default

@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/pack_file.hpp"
 #include "model/timestep_analysis.hpp"
 #include "physics/timestep.hpp"
 #include "scene/funnel_shape.hpp"
+#include "scene/initial_overlaps.hpp"
 #include "scene/rough_floor.hpp"
 #include "scene/scene.hpp"
 #include "scene/yaml_reader.hpp"
@@ -104,35 +107,50 @@ void read_given_particles(YamlSection& pour, SceneDesc& s) {
     }
 }
 
-void check_given_particles(const SceneDesc& s, const FunnelShape& shape) {
-    const std::vector<Vec3> floor = rough_floor_sites(s);
-    for (std::size_t i = 0; i < s.given.size(); ++i) {
-        const GivenParticle& p = s.given[i];
-        const Real r = s.given_radius(i);
-        for (const Vec3& q : floor)
-            if (norm(p.position - q) < r + s.radius())
-                throw SceneError(s.path, p.line,
-                                 fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m overlaps a "
-                                             "sphere of the rough floor at ({:.4g}, {:.4g}, {:.4g}) m; "
-                                             "raise it above z = {:.4g} m",
-                                             i, p.position.x, p.position.y, p.position.z, q.x, q.y,
-                                             q.z, floor_top(s) + r));
-        if (!shape.contains(p.position, r))
-            throw SceneError(s.path, p.line,
-                             fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m is not inside "
-                                         "the funnel (it overlaps or crosses a wall)",
-                                         i, p.position.x, p.position.y, p.position.z));
-        for (std::size_t j = 0; j < i; ++j) {
-            const Real dist = norm(p.position - s.given[j].position);
-            const Real contact = r + s.given_radius(j);
-            if (dist < contact)
-                throw SceneError(
-                    s.path, p.line,
-                    fmt::format("particle {} overlaps particle {} (line {}): centres {:.3e} m "
-                                "apart, less than the sum of their radii {:.3e} m; move one of them",
-                                i, j, s.given[j].line, dist, contact));
-        }
+/// pour.mode file: the particles of a pack file (io/pack_file.hpp), in the scene's given list.
+void read_pack_particles(YamlSection& pour, SceneDesc& s) {
+    PackFileSpec spec;
+    const std::string file = pour.text("file", "");
+    if (file.empty()) pour.fail("file", "mode 'file' needs pour.file: a CSV, LAMMPS dump or hopper snapshot");
+    std::filesystem::path path = file;
+    if (path.is_relative() && !s.path.empty()) path = std::filesystem::path(s.path).parent_path() / path;
+    spec.path = path.string();
+    spec.format = pour.text("format", "");
+    if (!spec.format.empty() && spec.format != "csv" && spec.format != "lammps" && spec.format != "hopper")
+        pour.fail("format", "'" + spec.format + "' is not a pack format: use csv, lammps or hopper");
+    if (spec.format.empty() && pack_format_of(spec.path).empty())
+        pour.fail("file", "its extension names no format: give pour.format (csv, lammps or hopper)");
+    const std::string units = pour.text("units", "m");
+    if (units == "m") spec.length_unit = 1;
+    else if (units == "mm") spec.length_unit = 1e-3;
+    else if (units == "d") spec.length_unit = s.diameter;
+    else pour.fail("units", "'" + units + "' is not a unit of the file's lengths and speeds: use m, mm or d");
+    spec.offset = pour.vector3("offset", {});
+    spec.step = pour.integer("step", -1);
+    std::vector<PackParticle> pack;
+    try {
+        pack = read_pack_file(spec);
+    } catch (const RunError& e) {
+        pour.fail("file", e.what());
     }
+    const int line = pour.line_of("file");
+    for (const PackParticle& q : pack) {
+        GivenParticle p;
+        p.position = q.position;
+        p.velocity = q.velocity;
+        p.angular_velocity = q.angular_velocity;
+        // a diameter within a part in 1e6 of the scene's is the scene's (no size mixture)
+        if (q.diameter > 0 && std::fabs(q.diameter - s.diameter) > 1e-6 * s.diameter) p.diameter = q.diameter;
+        p.line = line;
+        p.source_id = q.id;
+        s.given.push_back(p);
+    }
+    s.pour_file = spec.path;
+    // the scene's identity (results files, studies, checkpoints) covers the pack's content
+    std::ifstream in(spec.path, std::ios::binary);
+    uint64_t h = 1469598103934665603ull;
+    for (char c; in.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    s.text += fmt::format("\n# pour.file {} (FNV-1a {:016x})\n", spec.path, h);
 }
 
 }  // namespace
@@ -263,8 +281,8 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     const std::string mode = pour.text("mode", "layers");
     if (mode == "layers") s.pour_mode = PourMode::Layers;
     else if (mode == "lattice") s.pour_mode = PourMode::Lattice;
-    else if (mode == "given") s.pour_mode = PourMode::Given;
-    else pour.fail("mode", "'" + mode + "' is not a pour mode: use layers, lattice or given");
+    else if (mode == "given" || mode == "file") s.pour_mode = PourMode::Given;
+    else pour.fail("mode", "'" + mode + "' is not a pour mode: use layers, lattice, given or file");
     s.pour_height = pour.length("height", 40 * s.diameter);
     s.pour_speed = pour.number("speed", s.pour_speed);
     s.pour_speed_spread = pour.number("speed_spread", s.pour_speed_spread);
@@ -273,7 +291,13 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.seed = static_cast<uint64_t>(seed);
     require(s.pour_speed >= 0, pour, "speed", "must be >= 0 (downward speed, m/s)");
     require(s.pour_speed_spread >= 0, pour, "speed_spread", "must be >= 0 (m/s)");
-    if (s.pour_mode == PourMode::Given) read_given_particles(pour, s);
+    if (s.pour_mode == PourMode::Given) {
+        s.overlap_tolerance = pour.length("overlap_tolerance", 1e-3 * s.diameter);
+        require(s.overlap_tolerance >= 0 && s.overlap_tolerance < 0.1 * s.diameter, pour, "overlap_tolerance",
+                "must lie in [0, 0.1 d): how far given particles may overlap each other and the walls");
+        if (mode == "file") read_pack_particles(pour, s);
+        else read_given_particles(pour, s);
+    }
     pour.reject_unknown_keys();
 
     YamlSection settle = top.section("settle");
@@ -334,12 +358,13 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     const FunnelShape shape = funnel_shape(s);
     if (s.pour_mode == PourMode::Given) {
         if (s.count >= 0 && s.count != static_cast<int64_t>(s.given.size()))
-            particles.fail("count", fmt::format("is {} but pour.particles lists {}; drop count or "
-                                                "make them agree",
-                                                s.count, s.given.size()));
+            particles.fail("count", fmt::format("is {} but {} holds {}; drop count or make them agree",
+                                                s.count, s.pour_file.empty() ? "pour.particles" : s.pour_file,
+                                                s.given.size()));
         s.count = static_cast<int64_t>(s.given.size());
         if (s.count == 0) pour.fail("particles", "the list is empty");
-        check_given_particles(s, shape);
+        const InitialOverlaps o = check_initial_overlaps(s, pour.line_of(s.pour_file.empty() ? "particles" : "file"));
+        if (o.pairs > 0 || o.walls > 0) s.initial_overlaps = o.describe(s);
     } else {
         require(s.count > 0, particles, "count", "must be a positive number of particles");
         const Real bottom = std::max(shape.cone_top_z, floor_top(s));

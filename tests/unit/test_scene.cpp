@@ -143,7 +143,7 @@ TEST(Scene, GivenParticlesOfTheirOwnSize) {
     EXPECT_DOUBLE_EQ(s.max_radius(), 1.5 * s.diameter);
     EXPECT_DOUBLE_EQ(make_sim_params(s).max_radius, 1.5 * s.diameter) << "the neighbour cells fit it";
     // centres 1.9 d apart: clear for two unit spheres, an overlap with the big one (2 d)
-    expect_error(replace(given, "[2.2 d, 0, 5 d]", "[1.9 d, 0, 5 d]"), 10, "less than the sum of their radii");
+    expect_error(replace(given, "[2.2 d, 0, 5 d]", "[1.9 d, 0, 5 d]"), 10, "overlaps particle 0");
     expect_error(replace(given, ", diameter: 3 d", ", diameter: -3 d"), 10, "diameter: must be positive");
 }
 
@@ -151,7 +151,8 @@ TEST(Scene, GivenParticleOutsideTheFunnel) {
     const std::string given = replace(kBase, "pour:\n  height: 25 d\n",
                                       "pour:\n  mode: given\n  particles:\n"
                                       "    - {position: [4.8 d, 0, 5 d]}\n");
-    expect_error(replace(given, "  count: 300\n", ""), 9, "not inside the funnel");
+    expect_error(replace(given, "  count: 300\n", ""), 9, "overlaps a wall by 0.3 d");
+    expect_error(replace(replace(given, "  count: 300\n", ""), "4.8 d", "5.2 d"), 9, "not inside the funnel");
 }
 
 TEST(Scene, WrongTypesAndRanges) {
