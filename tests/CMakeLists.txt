@@ -50,7 +50,8 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_study_file.cpp
   unit/test_closed_energy_watchdog.cpp
   unit/test_precision.cpp
-  unit/test_stage_machine.cpp)
+  unit/test_stage_machine.cpp
+  unit/test_pack_file.cpp)
 hopper_test(validation_tests LABEL validation SOURCES
   validation/test_impacts.cpp
   validation/test_energy.cpp

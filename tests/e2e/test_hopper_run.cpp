@@ -1,6 +1,7 @@
 // Whole replicas: stage order and result sanity, bitwise determinism (repeat, threads,
 // neighbour skin) and bit-for-bit restart from a checkpoint.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <cstring>
@@ -8,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
+#include "io/snapshot_writer.hpp"
 #include "sim/replica_run.hpp"
 #include "test_support.hpp"
 
@@ -164,6 +166,44 @@ TEST(HopperRun, RestoringAnOpenedRunKeepsEverySpring) {
     SimState back;
     run.backend().store(back);
     EXPECT_TRUE(same_bits(back.particles.wall_history, pile.particles.wall_history));
+}
+
+// A snapshot read back through pour.mode file continues as the run it came from (a restart of
+// it): 48 spinning spheres in free fall, snapshot after 2,000 steps, then 40,000 steps more of
+// landing and bouncing in both (positions equal to 1e-12).
+TEST(HopperRun, SnapshotReloadedAsAFileContinuesTheRun) {
+    std::string given = test::study_particles_yaml(0.8) + "funnel:\n  diameter: 20 d\n  orifice_diameter: 3 d\n"
+                        "gravity: 9.81\ntime_step: 5.0e-7\nstages: [pour]\npour:\n  mode: given\n  particles:\n";
+    for (int k = 0; k < 48; ++k)
+        given += fmt::format("    - {{position: [{} d, {} d, {} d], velocity: [{}, {}, -0.1], angular_velocity: [{}, {}, {}]}}\n",
+                             -6 + 2.4 * (k % 6), -3 + 2.4 * ((k / 6) % 3), 1.2 + 1.6 * (k / 18), 0.05 * (k % 3) - 0.05,
+                             0.03 * (k % 5) - 0.06, k % 7 - 3.0, 2.0 - k % 4, 0.5 * k);
+    const SceneDesc a_scene = test::scene(given);
+    test::Engine a(a_scene);
+    a.advance(2000);
+    const std::string path = (std::filesystem::temp_directory_path() / "hopper_reload_snapshot.h5").string();
+    std::filesystem::remove(path);
+    {
+        ResultsFile file(path, a_scene, derive_features(a_scene));
+        SnapshotWriter(file).write(a.state().particles, 2000, 2000 * 5e-7);  // a temporary, written at once
+    }
+    const SimState at_snapshot = a.state();
+    for (const Vec3& h : at_snapshot.rows.history) ASSERT_EQ(norm(h), 0) << "a contact before the snapshot";
+    for (const Vec3& h : at_snapshot.particles.wall_history) ASSERT_EQ(norm(h), 0) << "a wall contact before it";
+    a.advance(40000);
+    std::string from_file = given.substr(0, given.find("  mode: given")) + "  mode: file\n  file: " + path + "\n";
+    test::Engine b(test::scene(from_file));
+    b.advance(40000);
+    const SimState sa = a.state(), sb = b.state();
+    const ParticleStore &p = sa.particles, &q = sb.particles;
+    ASSERT_EQ(p.size(), q.size());
+    int bounced = 0;  // landed and thrown back up by the floor or a neighbour
+    for (std::size_t i = 0; i < p.size(); ++i) bounced += p.velocity[i].z > 0;
+    EXPECT_GT(bounced, 10) << "the continuation had no collisions";
+    double worst = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, norm(p.position[i] - q.position[i]) / norm(p.position[i]));
+    EXPECT_LE(worst, 1e-12);
+    std::filesystem::remove(path);
 }
 
 TEST(HopperRun, CheckpointOfAnotherSceneIsRefused) {

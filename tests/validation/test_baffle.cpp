@@ -75,7 +75,7 @@ TEST(Baffle, FloorImpactHasTheMaterialsRestitution) {
     for (int step = 0; step < 600000 && v_out == 0; ++step) {
         const Vec3 v_before = eng.state().particles.velocity[0];
         eng.advance(1);
-        const ParticleStore& p = eng.state().particles;
+        const ParticleStore p = eng.state().particles;
         const bool touching = p.position[0].z < kR;
         if (touching && !in_contact) v_in = -v_before.z;
         if (!touching && in_contact) v_out = p.velocity[0].z;
@@ -95,7 +95,7 @@ TEST(Baffle, RestingSphereHasTheSingleContactOverlapEverywhere) {
         SCOPED_TRACE(fmt::format("centre at x = {} m (orifice radius 1.5e-3 m)", x));
         test::Engine eng(test::scene(one_sphere({x, 0, kR}, 5e-7)));
         eng.advance(20000);  // 10 ms: the contact's oscillation is damped out
-        const ParticleStore& p = eng.state().particles;
+        const ParticleStore p = eng.state().particles;
         EXPECT_LT(std::fabs(p.velocity[0].z), 1e-9);
         EXPECT_NEAR(kR - p.position[0].z, delta, 0.01 * delta);
         EXPECT_EQ((wall_force<FeatureSet<true, false>>(eng.params, p, true).second), 1);

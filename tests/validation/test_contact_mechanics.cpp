@@ -191,7 +191,7 @@ pour:
 )", wall_speed, vz));
     test::Engine e(s);
     e.advance(20000);
-    const ParticleStore& p = e.state().particles;
+    const ParticleStore p = e.state().particles;
     return {p.velocity[0], p.omega[0]};
 }
 
