@@ -17,6 +17,7 @@ struct RunOptions {
     int first_replica = 0;
     int pool_size = 0;             ///< replicas advanced at once (0: all of them, at most 1024)
     bool stage_snapshots = false;  ///< also a snapshot at each stage's end and of the final state
+    bool final_snapshot = true;    ///< a snapshot of the final state (the arch of a clog)
 };
 int run_command(const RunOptions& options);
 

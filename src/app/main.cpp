@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
     run_cmd->add_flag("--stage-snapshots", run.stage_snapshots,
                       "also write a snapshot when each stage ends (the poured pile, the settled pile at "
                       "the opening) and of the final state");
+    bool no_final_snapshot = false;
+    run_cmd->add_flag("--no-final-snapshot", no_final_snapshot,
+                      "write no snapshot of the final state (written by default: tools/render RUN.h5 "
+                      "shows the arch of the clog)");
     run_cmd->add_flag("--overwrite", run.overwrite, "replace the results file if it exists");
     run_cmd->add_option("--backend,-b", run.backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
     run_cmd->add_option("--replicas,-r", run.replicas,
@@ -112,7 +116,10 @@ int main(int argc, char** argv) {
 
     CLI11_PARSE(app, argc, argv);
     try {
-        if (*run_cmd) return run_command(run);
+        if (*run_cmd) {
+            run.final_snapshot = !no_final_snapshot;
+            return run_command(run);
+        }
         if (*info_cmd) return info_command(info_scene);
         if (*bench_cmd) return bench_command(bench);
         if (*study_cmd) return study_command(study);

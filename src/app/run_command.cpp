@@ -33,18 +33,19 @@ namespace {
 /// opening) and for the final state, unless a snapshot of that step was already written.
 class StageSnapshots {
 public:
-    explicit StageSnapshots(bool on) : m_on(on) {}
+    /// `stages`: at each stage's end; `final`: of the final state (whatever else is written).
+    StageSnapshots(bool stages, bool final) : m_on(stages), m_final(stages || final) {}
     /// Every snapshot written (periodic or not) reports its step here.
     void wrote(int64_t step) { m_written = step; }
     bool due_at_check(const StageState& s) {
         const bool changed = s.stage != m_stage;
         m_stage = s.stage;
-        return changed && due_at_end(s);
+        return changed && m_on && s.counters.step != m_written;
     }
-    bool due_at_end(const StageState& s) const { return m_on && s.counters.step != m_written; }
+    bool due_at_end(const StageState& s) const { return m_final && s.counters.step != m_written; }
 
 private:
-    bool m_on;
+    bool m_on, m_final;
     Stage m_stage = Stage::Pour;
     int64_t m_written = -1;
 };
@@ -155,7 +156,7 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
         snapshots = std::make_unique<SnapshotWriter>(*results);
     }
     ProgressLine progress(scene, !o.quiet && writer);
-    StageSnapshots stage_snapshots(o.stage_snapshots);
+    StageSnapshots stage_snapshots(o.stage_snapshots, o.final_snapshot);
     RunHooks hooks;
     // snapshots and checkpoints hold the whole scene in id order, gathered to rank 0: the
     // files do not depend on the rank count
@@ -252,7 +253,7 @@ int run_command(const RunOptions& o) {
     SnapshotWriter snapshots(results);
     ProgressLine progress(scene, !o.quiet);
 
-    StageSnapshots stage_snapshots(o.stage_snapshots);
+    StageSnapshots stage_snapshots(o.stage_snapshots, o.final_snapshot);
     RunHooks hooks;
     hooks.on_check = [&](const StageState& s, const Observation& obs) {
         progress.update(s, obs);

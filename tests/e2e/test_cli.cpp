@@ -188,6 +188,15 @@ TEST(Cli, RestartFromTheCheckpointGivesTheSameRow) {
     ASSERT_EQ(rb.size(), 1u);
     EXPECT_EQ(ra[0].avalanche_size, rb[0].avalanche_size);
     EXPECT_EQ(ra[0].clog_time, rb[0].clog_time);
+    // a run writes its final state by default (tools/render shows the arch), and only that
+    for (const fs::path& run : {full, part}) {
+        H5Handle f = h5_open_file(run.string(), false);
+        H5Handle snaps(H5Gopen2(f, "snapshots", H5P_DEFAULT), "snapshots");
+        H5G_info_t info;
+        H5Gget_info(snaps, &info);
+        EXPECT_EQ(info.nlinks, 1u) << run;
+        EXPECT_TRUE(h5_exists(snaps, fmt::format("{:012d}", ra[0].steps))) << "the snapshot is of the last step";
+    }
     EXPECT_EQ(ra[0].steps, rb[0].steps);
     // the checkpoint was written during the discharge; the restarted run's curve is the whole one
     const auto curve = [](const fs::path& file) {
