@@ -141,6 +141,7 @@ if(HOPPER_PYTHON)
   hopper_tool_test(tools_beverloo_recovers_known_law beverloo)  # phi, C, k, the exponent
   hopper_tool_test(tools_trim_run_keeps_what_the_tools_read trim_run)
   hopper_tool_test(tools_render_draws_the_grains_where_they_are render)
+  hopper_tool_test(tools_packing_counts_a_known_lattice packing)
   # the two-population model: known parameters recovered, verdicts, a broken estimator caught
   add_test(NAME tools_mixture_recovers_known_populations
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py
