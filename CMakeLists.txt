@@ -10,21 +10,20 @@ endif()
 
 # Options (docs/architecture.md "Build"). An option that is ON and cannot be satisfied is an
 # error, never silently dropped.
-set(DEM_ENABLE_CUDA AUTO CACHE STRING "Build the CUDA backend (cuda/): AUTO (when nvcc is found), ON or OFF")
-option(DEM_CUDA_FMAD "Let nvcc contract multiply-adds (off: GPU doubles round as the CPU's, bit for bit)" OFF)
+set(HOPPER_ENABLE_CUDA AUTO CACHE STRING "Build the CUDA backend (cuda/): AUTO (when nvcc is found), ON or OFF")
+option(HOPPER_CUDA_FMAD "Let nvcc contract multiply-adds (off: GPU doubles round as the CPU's, bit for bit)" OFF)
 # 5 blocks of 128 threads per SM: at most 96 registers for the friction force kernel, which had
 # 94-96 until the friction_cap branch took it to 106 (4 blocks) and the pool 10 % slower
-set(DEM_CUDA_FORCES_MIN_BLOCKS 5 CACHE STRING
+set(HOPPER_CUDA_FORCES_MIN_BLOCKS 5 CACHE STRING
     "Blocks per SM the force kernel's registers must allow (__launch_bounds__; 0: the compiler's choice)")
-option(DEM_SKIP_GPU_TESTS "Skip the CUDA backend tests (CI has no GPU); without it they fail when no GPU is found" OFF)
-set(DEM_ENABLE_MPI AUTO CACHE STRING "Build the MPI Comm (mpi/): AUTO (when found), ON or OFF")
-option(DEM_ENABLE_HDF5 "HDF5 results, snapshots and checkpoints" ON)
-set(DEM_ENABLE_METIS AUTO CACHE STRING "METIS graph decomposition (mpi/): AUTO (when found), ON or OFF")
-option(DEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HOPPER_SKIP_GPU_TESTS "Skip the CUDA backend tests (CI has no GPU); without it they fail when no GPU is found" OFF)
+set(HOPPER_ENABLE_MPI AUTO CACHE STRING "Build the MPI Comm (mpi/): AUTO (when found), ON or OFF")
+set(HOPPER_ENABLE_METIS AUTO CACHE STRING "METIS graph decomposition (mpi/): AUTO (when found), ON or OFF")
+option(HOPPER_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 # CUDA: AUTO builds it when nvcc is found (also at the toolkit's usual place, /usr/local/cuda)
 set(HOPPER_WITH_CUDA OFF)
-if(NOT DEM_ENABLE_CUDA STREQUAL "OFF")
+if(NOT HOPPER_ENABLE_CUDA STREQUAL "OFF")
   if(NOT CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
     set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
   endif()
@@ -32,14 +31,14 @@ if(NOT DEM_ENABLE_CUDA STREQUAL "OFF")
   check_language(CUDA)
   if(CMAKE_CUDA_COMPILER)
     set(HOPPER_WITH_CUDA ON)
-  elseif(NOT DEM_ENABLE_CUDA STREQUAL "AUTO")
-    message(FATAL_ERROR "DEM_ENABLE_CUDA=ON but no CUDA compiler was found; install the CUDA "
+  elseif(NOT HOPPER_ENABLE_CUDA STREQUAL "AUTO")
+    message(FATAL_ERROR "HOPPER_ENABLE_CUDA=ON but no CUDA compiler was found; install the CUDA "
                         "toolkit or set CMAKE_CUDA_COMPILER")
   endif()
 endif()
 if(HOPPER_WITH_CUDA)
-  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-    set(CMAKE_CUDA_ARCHITECTURES 90)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)  # the data-centre cards: A100 (80), H100/H200 (90)
+    set(CMAKE_CUDA_ARCHITECTURES "80;90")
   endif()
   enable_language(CUDA)
   # CMake before 3.26 knows no C++20 flag for nvcc (12+ has it)
@@ -52,31 +51,27 @@ endif()
 message(STATUS "hopper: CUDA backend ${HOPPER_WITH_CUDA}")
 # MPI (Open MPI from Debian): ensembles dealt out over ranks
 set(HOPPER_WITH_MPI OFF)
-if(NOT DEM_ENABLE_MPI STREQUAL "OFF")
+if(NOT HOPPER_ENABLE_MPI STREQUAL "OFF")
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND)
     set(HOPPER_WITH_MPI ON)
-  elseif(NOT DEM_ENABLE_MPI STREQUAL "AUTO")
-    message(FATAL_ERROR "DEM_ENABLE_MPI=ON but MPI was not found; install libopenmpi-dev")
+  elseif(NOT HOPPER_ENABLE_MPI STREQUAL "AUTO")
+    message(FATAL_ERROR "HOPPER_ENABLE_MPI=ON but MPI was not found; install libopenmpi-dev")
   endif()
 endif()
 message(STATUS "hopper: MPI ${HOPPER_WITH_MPI}")
 # METIS (libmetis-dev) for decomposition: graph
 set(HOPPER_WITH_METIS OFF)
-if(NOT DEM_ENABLE_METIS STREQUAL "OFF")
+if(NOT HOPPER_ENABLE_METIS STREQUAL "OFF")
   find_path(METIS_INCLUDE_DIR metis.h)
   find_library(METIS_LIBRARY metis)
   if(METIS_INCLUDE_DIR AND METIS_LIBRARY)
     set(HOPPER_WITH_METIS ON)
-  elseif(NOT DEM_ENABLE_METIS STREQUAL "AUTO")
-    message(FATAL_ERROR "DEM_ENABLE_METIS=ON but METIS was not found; install libmetis-dev")
+  elseif(NOT HOPPER_ENABLE_METIS STREQUAL "AUTO")
+    message(FATAL_ERROR "HOPPER_ENABLE_METIS=ON but METIS was not found; install libmetis-dev")
   endif()
 endif()
 message(STATUS "hopper: METIS ${HOPPER_WITH_METIS}")
-if(NOT DEM_ENABLE_HDF5)
-  message(FATAL_ERROR "DEM_ENABLE_HDF5=OFF: results, snapshots and checkpoints are HDF5 files; "
-                      "install libhdf5-dev and leave the option ON")
-endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(yaml-cpp REQUIRED)
@@ -122,11 +117,6 @@ add_library(hopper_core STATIC
   src/io/checkpoint.cpp
   src/io/pool_image_file.cpp
   src/io/pack_file.cpp
-  src/app/run_command.cpp
-  src/app/info_command.cpp
-  src/app/bench_command.cpp
-  src/app/accuracy_bench.cpp
-  src/app/study_command.cpp
   mpi/ownership_map.cpp
   mpi/halo_plan.cpp
 )
@@ -153,19 +143,31 @@ if(HOPPER_WITH_CUDA)
   target_include_directories(hopper_cuda PRIVATE src ${PROJECT_SOURCE_DIR})
   target_compile_definitions(hopper_cuda PRIVATE HOPPER_WITH_CUDA)
   set_target_properties(hopper_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
-  if(NOT DEM_CUDA_FMAD)
+  if(NOT HOPPER_CUDA_FMAD)
     target_compile_options(hopper_cuda PRIVATE --fmad=false)
   endif()
-  target_compile_definitions(hopper_cuda PRIVATE HOPPER_FORCES_MIN_BLOCKS=${DEM_CUDA_FORCES_MIN_BLOCKS})
+  target_compile_definitions(hopper_cuda PRIVATE HOPPER_FORCES_MIN_BLOCKS=${HOPPER_CUDA_FORCES_MIN_BLOCKS})
   target_sources(hopper_core PRIVATE $<TARGET_OBJECTS:hopper_cuda>)
   target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_CUDA)
   target_link_libraries(hopper_core PUBLIC CUDA::cudart)
 endif()
 
-add_executable(hopper src/app/main.cpp)
+# the command line: its commands sit in the program, not in the library the tests link
+add_executable(hopper src/app/main.cpp src/app/run_command.cpp src/app/info_command.cpp
+               src/app/bench_command.cpp src/app/accuracy_bench.cpp src/app/study_command.cpp)
 target_link_libraries(hopper PRIVATE hopper_core)
 
-if(DEM_BUILD_TESTS)
+# cmake --install build [--prefix /usr/local]: the program (bin/), the analysis tools with
+# their Python modules (share/hopper/tools), the scenes (share/hopper/input), the docs
+include(GNUInstallDirs)
+install(TARGETS hopper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB HOPPER_TOOLS LIST_DIRECTORIES false ${PROJECT_SOURCE_DIR}/tools/*)
+install(PROGRAMS ${HOPPER_TOOLS} DESTINATION ${CMAKE_INSTALL_DATADIR}/hopper/tools)
+install(DIRECTORY input/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hopper/input)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+if(HOPPER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)

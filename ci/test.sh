@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 skip_gpu=OFF
 if [ "${1:-}" = "--skip-gpu-tests" ]; then skip_gpu=ON; fi
 bash ci/install_deps.sh
-bash ci/build.sh -DDEM_SKIP_GPU_TESTS=$skip_gpu
+bash ci/build.sh -DHOPPER_SKIP_GPU_TESTS=$skip_gpu
 # idle OpenMP threads sleep instead of spinning while other tests run beside them
 export OMP_WAIT_POLICY=PASSIVE
 ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900

@@ -325,7 +325,7 @@ __device__ Lanes<G> lanes_of_thread(unsigned thread) {
 #if HOPPER_FORCES_MIN_BLOCKS > 0
 // fewer registers per thread, more warps in flight to hide the partners' load latency: the
 // friction kernel takes 106 registers unbounded (4 blocks of 128 per SM), 96 with 5 blocks
-// (CMake DEM_CUDA_FORCES_MIN_BLOCKS; a few bytes spilled, the same arithmetic)
+// (CMake HOPPER_CUDA_FORCES_MIN_BLOCKS; a few bytes spilled, the same arithmetic)
 #define HOPPER_FORCES_BOUNDS __launch_bounds__(kBlock, HOPPER_FORCES_MIN_BLOCKS)
 #else
 #define HOPPER_FORCES_BOUNDS

@@ -139,7 +139,7 @@ OwnershipMap make_graph_map(const CoarseGrid& grid, const std::vector<double>& c
     return m;
 #else
     throw RunError("decomposition: graph needs a build with METIS (install libmetis-dev and "
-                   "configure with -DDEM_ENABLE_METIS=ON)");
+                   "configure with -DHOPPER_ENABLE_METIS=ON)");
 #endif
 }
 

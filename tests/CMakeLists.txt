@@ -9,11 +9,11 @@ target_compile_definitions(hopper_test_support INTERFACE
   HOPPER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 include(GoogleTest)
-# GPU tests run in a CUDA build unless DEM_SKIP_GPU_TESTS is on; they carry the label `gpu`
+# GPU tests run in a CUDA build unless HOPPER_SKIP_GPU_TESTS is on; they carry the label `gpu`
 # (`ctest -L gpu` on a GPU machine) and fail, not skip, when the GPU gives a wrong answer or
 # when there is no GPU.
 set(HOPPER_GPU_TESTS OFF)
-if(HOPPER_WITH_CUDA AND NOT DEM_SKIP_GPU_TESTS)
+if(HOPPER_WITH_CUDA AND NOT HOPPER_SKIP_GPU_TESTS)
   set(HOPPER_GPU_TESTS ON)
 endif()
 function(hopper_test name)
@@ -63,7 +63,7 @@ hopper_test(validation_tests LABEL validation SOURCES
 hopper_test(backend_tests PER_BACKEND LABEL backend SOURCES
   backend/test_backends.cpp
   backend/test_hard_cases_on_backends.cpp)
-if(DEM_SKIP_GPU_TESTS)
+if(HOPPER_SKIP_GPU_TESTS)
   target_compile_definitions(backend_tests PRIVATE HOPPER_SKIP_GPU_TESTS)
 endif()
 hopper_test(slow_tests LABEL slow SOURCES
@@ -96,7 +96,7 @@ endif()
 if(HOPPER_WITH_MPI)
   add_executable(mpi_tests mpi/test_halo_exchange.cpp mpi/test_decomposed_run.cpp)
   target_link_libraries(mpi_tests PRIVATE hopper_test_support)
-  if(DEM_SKIP_GPU_TESTS)
+  if(HOPPER_SKIP_GPU_TESTS)
     target_compile_definitions(mpi_tests PRIVATE HOPPER_SKIP_GPU_TESTS)
   endif()
   foreach(ranks 1 2 3)

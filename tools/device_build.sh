@@ -21,7 +21,7 @@ if [[ -f prebuilt/DIGEST && "$(cat prebuilt/DIGEST)" == "$(bash tools/source_dig
     ldd build-gpu/hopper | grep "not found"
     rm -f build-gpu/hopper build-gpu/tests/backend_tests  # newer than the sources: ninja would keep them
 fi
-{ cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF &&
+{ cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DHOPPER_ENABLE_CUDA=ON -DHOPPER_SKIP_GPU_TESTS=OFF &&
     cmake --build build-gpu -j 16 --target hopper backend_tests; } > /tmp/build.log 2>&1 ||
     { tail -30 /tmp/build.log; exit 1; }
 echo "built from source"

@@ -29,8 +29,8 @@ step() {  # name, time limit [s], command...
 }
 card=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader); echo "$card"
 configure() {  # source dir, build dir, extra options
-    cmake -S "$1" -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON \
-        -DDEM_SKIP_GPU_TESTS=OFF "${@:3}"
+    cmake -S "$1" -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHOPPER_ENABLE_CUDA=ON \
+        -DHOPPER_SKIP_GPU_TESTS=OFF "${@:3}"
 }
 if [[ -n "$BASELINE" && " $STEPS " == *" baseline "* ]]; then  # built alongside, 6 cores
     rm -rf /tmp/baseline-src && mkdir -p /tmp/baseline-src && tar -xf "$BASELINE" -C /tmp/baseline-src
@@ -40,7 +40,7 @@ if [[ -n "$BASELINE" && " $STEPS " == *" baseline "* ]]; then  # built alongside
 fi
 export -f configure
 # MPI when the machine has it (the multi-rank GPU path), else without
-step build 400 bash -c '(configure . build-gpu || configure . build-gpu -DDEM_ENABLE_MPI=OFF) &&
+step build 400 bash -c '(configure . build-gpu || configure . build-gpu -DHOPPER_ENABLE_MPI=OFF) &&
     cmake --build build-gpu -j 12'
 step tests 150 bash -c 'OMP_NUM_THREADS=4 build-gpu/tests/backend_tests'
 # the decomposition's GPU path: its tests on 1 and 2 ranks sharing the GPU, then a short
@@ -84,7 +84,7 @@ done
 for mb in $MIN_BLOCKS; do
     STEPS="$STEPS minblocks$mb"
     # (the arithmetic is the same: only the benchmark, whose pile and steps are the default's)
-    step "minblocks$mb" 300 bash -c "set -e; configure . build-gpu-mb$mb -DDEM_CUDA_FORCES_MIN_BLOCKS=$mb -DDEM_ENABLE_MPI=OFF
+    step "minblocks$mb" 300 bash -c "set -e; configure . build-gpu-mb$mb -DHOPPER_CUDA_FORCES_MIN_BLOCKS=$mb -DHOPPER_ENABLE_MPI=OFF
         cmake --build build-gpu-mb$mb -j 16 --target hopper
         build-gpu-mb$mb/hopper bench \$bench_args --replicas 1 8 64 1024"
 done

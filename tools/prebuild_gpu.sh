@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-/tmp/bcuda}
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_ENABLE_CUDA=ON -DDEM_SKIP_GPU_TESTS=OFF > /dev/null
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHOPPER_ENABLE_CUDA=ON -DHOPPER_SKIP_GPU_TESTS=OFF > /dev/null
 ninja -C "$build" hopper backend_tests
 rm -rf prebuilt && mkdir -p prebuilt/bin prebuilt/lib
 cp "$build/hopper" "$build/tests/backend_tests" prebuilt/bin/

@@ -12,7 +12,7 @@ BackendKind parse_backend(const std::string& name) {
     if (name == "cuda") {
         if (!cuda_compiled())
             throw RunError("--backend cuda: this build has no CUDA backend; configure with "
-                           "-DDEM_ENABLE_CUDA=ON on a machine with the CUDA toolkit");
+                           "-DHOPPER_ENABLE_CUDA=ON on a machine with the CUDA toolkit");
         return BackendKind::Cuda;
     }
     throw RunError("unknown backend '" + name + "'; choose cpu or cuda");

@@ -1,7 +1,7 @@
 #pragma once
 // The fixture of the tests that run once per backend (design.md "Tests"): the CPU backend and,
 // in a CUDA build, the CUDA backend. Without a GPU the CUDA instances fail, unless the build
-// was configured with DEM_SKIP_GPU_TESTS=ON (CI).
+// was configured with HOPPER_SKIP_GPU_TESTS=ON (CI).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -16,10 +16,10 @@ protected:
     void SetUp() override {
         if (GetParam() != BackendKind::Cuda || cuda_device_count() > 0) return;
 #ifdef HOPPER_SKIP_GPU_TESTS
-        GTEST_SKIP() << "no GPU; skipped because the build has DEM_SKIP_GPU_TESTS=ON";
+        GTEST_SKIP() << "no GPU; skipped because the build has HOPPER_SKIP_GPU_TESTS=ON";
 #else
         FAIL() << "this CUDA build finds no GPU; run it on a machine with one, or configure "
-                  "with -DDEM_SKIP_GPU_TESTS=ON to skip these tests";
+                  "with -DHOPPER_SKIP_GPU_TESTS=ON to skip these tests";
 #endif
     }
     BackendKind kind() const { return GetParam(); }

@@ -1,7 +1,7 @@
 // One scene over several ranks (slabs along the funnel axis): the same particles, bit for bit,
 // and the same result row as on one rank. Run under mpiexec with 1, 2 and 3 ranks. The GPU
 // cases (one GPU per rank; ranks share a GPU when there are fewer) are skipped in a build
-// without CUDA; with CUDA and no GPU they fail unless the build has DEM_SKIP_GPU_TESTS=ON.
+// without CUDA; with CUDA and no GPU they fail unless the build has HOPPER_SKIP_GPU_TESTS=ON.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -95,8 +95,8 @@ void expect_one_rank_particles(std::unique_ptr<DecomposedBackend> split, const c
     do {                                                                                       \
         if (!cuda_compiled()) GTEST_SKIP() << "built without the CUDA backend";                \
         if (cuda_device_count() == 0) {                                                        \
-            if (kSkipGpuTests) GTEST_SKIP() << "no GPU; the build has DEM_SKIP_GPU_TESTS=ON";  \
-            FAIL() << "this CUDA build finds no GPU; configure with -DDEM_SKIP_GPU_TESTS=ON "   \
+            if (kSkipGpuTests) GTEST_SKIP() << "no GPU; the build has HOPPER_SKIP_GPU_TESTS=ON";  \
+            FAIL() << "this CUDA build finds no GPU; configure with -DHOPPER_SKIP_GPU_TESTS=ON "   \
                       "to skip the GPU tests";                                                 \
         }                                                                                      \
         select_gpu_of_rank(world_comm().rank());                                               \
