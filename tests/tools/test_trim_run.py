@@ -46,3 +46,19 @@ with h5py.File(src, "r") as f, h5py.File(dst, "r") as g:
         for field in kept:
             assert np.array_equal(kept[field][...], original[field][...]), field
 print("rows, curve and scene copied; the settled bed at the opening and the last snapshot kept")
+
+# --keep none: only rows, curve, attributes (and the bed's packing fraction when the geometry is
+# known); --keep last --float32: the last snapshot in single precision
+with h5py.File(src, "a") as f:
+    f.attrs.update(particle_diameter=1.0, particle_count=5, funnel_diameter=20.0, orifice_diameter=2.0)
+    bed = f["snapshots/000000000300"]  # the settled bed: five centres in r < 8, 2 < z < 7 (top 10)
+    bed["position"][...] = [[0, 0, 3], [1, 0, 4], [0, 1, 5], [2, 2, 6], [0, 0, 10]]
+none, last = os.path.join(work, "none.h5"), os.path.join(work, "last.h5")
+subprocess.run([tool, src, none, "--keep", "none"], check=True)
+subprocess.run([tool, src, last, "--keep", "last", "--float32"], check=True)
+with h5py.File(src, "r") as f, h5py.File(none, "r") as g, h5py.File(last, "r") as h:
+    assert "snapshots" not in g and "discharge" in g and "packing_fraction" in g.attrs
+    assert list(h["snapshots"].keys()) == ["000000000900"], list(h["snapshots"].keys())
+    assert h["snapshots/000000000900/position"].dtype == np.float32
+    assert np.allclose(h["snapshots/000000000900/position"][...], f["snapshots/000000000900/position"][...], rtol=1e-6)
+print("--keep none and --keep last --float32 cut as asked")
