@@ -78,7 +78,7 @@ int cuda_runtime_device_count() {
 }
 
 double cuda_runtime_copy_bandwidth() {
-    // a device-to-device copy of 1 GiB, bytes read plus written, median of 9 (METHOD.md)
+    // a device-to-device copy of 1 GiB, bytes read plus written, median of 9 repeats
     const std::size_t bytes = std::size_t(1) << 30;
     cuda::DeviceBuffer<unsigned char> a(bytes), b(bytes);
     HOPPER_CUDA_CHECK(cudaMemset(a.data(), 1, bytes));

@@ -1,4 +1,4 @@
-# Beverloo's discharge rate (validation.md V-17), at the scale one lease affords: 30,000 study
+# Beverloo's discharge rate (docs/validation.md V-17), at the scale one lease affords: 30,000 study
 # spheres (Table 1 material, softened to E = 0.7 GPa with dt scaled, which moved the D = 6 d rate
 # by 1 % in docs/accuracy.md) in a flat-bottomed silo of D0 = 30 d, filled to about 37 d
 # (1.2 D0) as a loose lattice that falls and settles, then drained through the orifice (swept

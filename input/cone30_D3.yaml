@@ -1,4 +1,4 @@
-# Conical funnel of the study (study.md): theta = 30 degrees from the horizontal, D = 3 d,
+# Conical funnel of the study (docs/model.md §8): theta = 30 degrees from the horizontal, D = 3 d,
 # D0 = 15 d, 5,000 spheres of d = 1 mm, Table 1 material, dt = 5e-7 s, double precision.
 particles:
   count: 5000

@@ -1,4 +1,4 @@
-# The study's reference configuration (study.md, Table 1): flat-bottomed funnel, D0 = 15 d,
+# The study's reference configuration (docs/model.md §8, the study parameters): flat-bottomed funnel, D0 = 15 d,
 # orifice D = 3 d, 5,000 glass-like spheres of d = 1 mm, Hertz-Mindlin with history,
 # dt = 5e-7 s (about one Rayleigh time), double precision.
 particles:

@@ -3,7 +3,7 @@
 
 namespace hopper {
 
-/// MPI_COMM_WORLD behind the Comm interface (design.md "MPI is transport only"). MPI is
+/// MPI_COMM_WORLD behind the Comm interface (docs/architecture.md "MPI is transport only"). MPI is
 /// initialised on the first call and finalised when the program exits.
 const Comm& mpi_world_comm();
 

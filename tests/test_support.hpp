@@ -16,7 +16,7 @@
 
 namespace hopper::test {
 
-/// The `particles:` section of the study material (study.md Table 1) with restitution e.
+/// The `particles:` section of the study material (docs/model.md §8, the study parameters) with restitution e.
 inline std::string study_particles_yaml(double restitution) {
     return "particles:\n  diameter: 1.0e-3\n  density: 2500\n  young_modulus: 70.0e9\n"
            "  poisson_ratio: 0.25\n  friction: 0.2\n  restitution: " +

@@ -1,4 +1,4 @@
-"""Statistics of clogging studies (shared/docs/study.md, "Analysis the study needs").
+"""Statistics of clogging studies (docs/results.md).
 
 Functions on avalanche sizes and the loader of results files; tools/report draws the figures
 and writes the tables, tools/invariance compares configurations.

@@ -1,4 +1,4 @@
-# study.md: the flat funnel (theta = 0) with the five orifice sizes, 10,000 replicas each:
+# docs/model.md §8: the flat funnel (theta = 0) with the five orifice sizes, 10,000 replicas each:
 # P(s) per D, <s>(D) and the fitted critical orifice size Dc.
 scene: ../flat_D3.yaml
 replicas: 10000

@@ -1,4 +1,4 @@
-# The device run of the flat-funnel study (study.md Table 1 parameters, dt = 5e-7 s, double):
+# The device run of the flat-funnel study (docs/model.md §8, the study parameters, dt = 5e-7 s, double):
 # the five orifice sizes with 200 replicas each, as far as the device time allows (resume
 # the results file with the same command to add to it).
 scene: ../flat_D3.yaml

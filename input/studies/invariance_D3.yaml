@@ -1,4 +1,4 @@
-# Time-step and stiffness invariance of the avalanche sizes (validation.md V-19; the ensemble
+# Time-step and stiffness invariance of the avalanche sizes (docs/validation.md V-19; the ensemble
 # probe of docs/accuracy.md): the study's D = 3 d flat funnel at dt = 5e-7 s (Table 1) and
 # 1e-7 s, each with E = 70 GPa and with E = 7 GPa (young_modulus_scale 0.1, which scales the
 # time step by 2.5). Compare with `tools/invariance RESULTS.h5`: configuration 0 is Table 1.

@@ -1,6 +1,6 @@
 // hopper bench --accuracy: what each setting (precision mode x time step as a fraction of the
 // Rayleigh time x stiffness softening) costs and what it changes, against the small-time-step reference with
-// the study's material (study.md Table 1). Probes: head-on impacts of two spheres at 0.05-2 m/s
+// the study's material (docs/model.md §8, the study parameters). Probes: head-on impacts of two spheres at 0.05-2 m/s
 // (restitution, contact time), an oblique impact on the wall (the tangential force history and
 // the rebound), a settled pile in the closed funnel (wall forces against the weight), which
 // also gives the cost per particle-step, and (--discharge) the steady discharge rate of a
@@ -270,7 +270,7 @@ int bench_accuracy(const BenchOptions& o) {
     const BackendKind kind = parse_backend(o.backend);
     const Setting reference{o.reference_dt_fraction, 1, "double"};
     fmt::print("# hopper accuracy benchmark, {} backend; reference: double precision, dt = {:g} "
-               "t_R, E = 70 GPa (study.md Table 1)\n",
+               "t_R, E = 70 GPa (docs/model.md §8, the study parameters)\n",
                backend_name(kind), reference.dt_fraction);
     fmt::print("# errors are relative to the reference; restitution and contact time: the worst "
                "over head-on impacts at {} m/s; oblique: 45 deg at 1 m/s on the wall; pile: 500 "

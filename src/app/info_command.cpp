@@ -31,7 +31,7 @@ int info_command(const std::string& path) {
                    s.cylinder_wall_speed > 0 ? "up" : "down", std::abs(s.cylinder_wall_speed));
     fmt::print("  features    {}\n", f.describe());
     if (f.friction)
-        fmt::print("  contact     Coulomb cap mu max(F_n, 0) on {} (physics.md 4.2{}); tensile normal "
+        fmt::print("  contact     Coulomb cap mu max(F_n, 0) on {} (docs/model.md §4{}); tensile normal "
                    "force {}\n",
                    s.cap_spring_only ? "the spring only, no dashpot while sliding" : "the total tangential force",
                    s.cap_spring_only ? "(a)" : "(b)", s.clamp_tensile ? "clamped to 0" : "allowed");

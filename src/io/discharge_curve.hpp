@@ -8,7 +8,7 @@
 namespace hopper {
 
 /// The particles counted out against the time since the orifice opened, at every stage check
-/// of the discharge: the flow rate W(t) of a single run (Beverloo's law, validation.md V-17).
+/// of the discharge: the flow rate W(t) of a single run (Beverloo's law, docs/validation.md V-17).
 /// Written to the results file as /discharge/time [s] and /discharge/exits, and into every
 /// checkpoint, so a run restarted during its discharge continues the whole curve.
 class DischargeCurve {

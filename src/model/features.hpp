@@ -6,7 +6,7 @@
 
 namespace hopper {
 
-/// What a scene uses, derived once from the scene (design.md "A scene pays only for the effects
+/// What a scene uses, derived once from the scene (docs/architecture.md "A scene pays only for the effects
 /// it uses"). Each field becomes a template parameter in dispatch_features().
 struct Features {
     bool friction = true;  ///< tangential history and rotation (mu > 0 anywhere)
@@ -21,7 +21,7 @@ Features derive_features(const SceneDesc& scene);
 /// The compile-time form of Features. kFriction false removes the tangential force, the
 /// angular velocity, the torques and every history array; kCone picks the bottom wall loop.
 /// StateReal is the scalar of the overlaps, the force sums and the integration, ForceReal that
-/// of the contact force laws (design.md "Precision modes"); storage is double in every mode.
+/// of the contact force laws (docs/architecture.md "Precision modes"); storage is double in every mode.
 template <bool Friction, bool Cone, Precision P = Precision::Double>
 struct FeatureSet {
     static constexpr bool kFriction = Friction;

@@ -34,7 +34,7 @@ PrecisionAnalysis analyse_precision(const SceneDesc& s) {
     const MaterialDesc& p = s.particle;
     const Real y_pp = effective_young(p.young_modulus, p.poisson_ratio, p.young_modulus, p.poisson_ratio);
     const Real r_star = s.radius() / 2, m_star = s.particle_mass() / 2;
-    // F = (4/3) Y* sqrt(R*) dn^(3/2) (physics.md 3) carrying F = m g
+    // F = (4/3) Y* sqrt(R*) dn^(3/2) (docs/model.md §3) carrying F = m g
     // a scene without gravity (impact tests) is judged as if it had earth's: its resting
     // contacts are then the ones a real pile would have
     const Real weight = s.particle_mass() * (s.gravity > 0 ? s.gravity : 9.81);

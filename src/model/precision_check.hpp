@@ -7,7 +7,7 @@ namespace hopper {
 
 /// Can the scene's precision mode resolve its overlaps? The overlap is computed from positions
 /// held in the mode's state scalar, so it is known only to the spacing of representable
-/// positions at the scene's size; compare it with the overlaps of physics.md 7.2.
+/// positions at the scene's size; compare it with the overlaps of docs/model.md §6.
 struct PrecisionAnalysis {
     Precision mode = Precision::Double;
     Real extent = 0;               ///< largest coordinate magnitude in the funnel frame [m]
@@ -18,7 +18,7 @@ struct PrecisionAnalysis {
     /// Hertz F ~ dn^(3/2): an overlap known to one resolution unit in 100 gives its force to
     /// 1.5 %; fewer units make that contact's force noise.
     static constexpr Real kResolvedUnits = 100;
-    static constexpr Real kSlowImpact = 0.05;  ///< [m/s], the slowest impact of physics.md 7.2
+    static constexpr Real kSlowImpact = 0.05;  ///< [m/s], the slowest impact of docs/model.md §6
 
     Real static_units() const { return static_overlap / position_resolution; }
     Real impact_units() const { return slow_impact_overlap / position_resolution; }

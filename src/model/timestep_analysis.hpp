@@ -5,7 +5,7 @@
 
 namespace hopper {
 
-/// The time-step analysis of a scene (physics.md 7): Rayleigh time, Hertz collision times at the
+/// The time-step analysis of a scene (docs/model.md §6): Rayleigh time, Hertz collision times at the
 /// largest expected impact speed, steps per collision and the velocity-Verlet stability limit.
 struct TimestepAnalysis {
     Real impact_speed = 0;      ///< largest expected impact speed [m/s]

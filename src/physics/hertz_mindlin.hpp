@@ -8,7 +8,7 @@
 
 namespace hopper {
 
-/// Hertz normal stiffnesses at overlap dn (physics.md section 3):
+/// Hertz normal stiffnesses at overlap dn (docs/model.md §3):
 /// S_n = 2 Y* sqrt(R* dn) (tangent), k_n = (4/3) Y* sqrt(R* dn) (secant), S_t = 8 G* sqrt(R* dn).
 /// The arithmetic is in T (the precision mode's force scalar; the material is kept in double).
 template <class T = Real>
@@ -22,8 +22,8 @@ HOPPER_HD inline HertzStiffness<T> hertz_stiffness(const PairMaterial& m, Scalar
     return {2 * y_star * a, T(4) / 3 * y_star * a, 8 * g_star * a};
 }
 
-/// Damping coefficient gamma = 2 sqrt(5/6) |beta| sqrt(S m*) (physics.md 3 and 4; with this
-/// prefactor the restitution is exactly e when tensile force is allowed, physics.md 3.1).
+/// Damping coefficient gamma = 2 sqrt(5/6) |beta| sqrt(S m*) (docs/model.md §3 and §4; with this
+/// prefactor the restitution is exactly e when tensile force is allowed, docs/model.md §3).
 template <class T = Real>
 HOPPER_HD inline T hertz_damping(const PairMaterial& m, Scalar<T> stiffness, Scalar<T> m_star) {
     const T two_sqrt_five_sixths = T(1.8257418583505538);  // 2 sqrt(5/6)
@@ -37,12 +37,12 @@ struct ContactForce {
     Vec3T<T> tangential{};  ///< F_t on a [N]
 };
 
-/// Hertz-Mindlin contact with tangential history (physics.md 3, 4 and the recommended
-/// implementation in 4.1). Conventions (physics.md 1): n points from b to a, dn > 0 is the
+/// Hertz-Mindlin contact with tangential history (docs/model.md §3
+/// and §4). Conventions (docs/model.md §1): n points from b to a, dn > 0 is the
 /// overlap, vr = v_a - v_b, arm_omega = c_a w_a + c_b w_b with lever arms c = R - dn/2.
 /// The force on a is F_n n + F_t. With kFriction false the tangential part and the history
 /// are absent (xi is not touched and may be null). Everything is computed in T; the stored
-/// history xi is double and holds T values (precision modes, design.md).
+/// history xi is double and holds T values (precision modes, docs/architecture.md).
 template <bool kFriction, class T = Real>
 HOPPER_HD inline ContactForce<T> hertz_mindlin(const PairMaterial& m, Scalar<T> r_star,
                                                Scalar<T> m_star, Vec3T<T> n, Scalar<T> dn,
@@ -69,7 +69,7 @@ HOPPER_HD inline ContactForce<T> hertz_mindlin(const PairMaterial& m, Scalar<T> 
 }
 
 /// Torque on a body with lever arm c from the tangential force F_t acting on it at its contact
-/// point -c n (physics.md 1: tau_a = -c_a n x F_t; for b, use c_b and the same F_t of a).
+/// point -c n (docs/model.md §1: tau_a = -c_a n x F_t; for b, use c_b and the same F_t of a).
 template <class T>
 HOPPER_HD inline Vec3T<T> contact_torque(Scalar<T> lever_arm, Vec3T<T> n, Vec3T<T> ft_on_a) {
     return (-lever_arm) * cross(n, ft_on_a);

@@ -4,7 +4,7 @@
 
 namespace hopper {
 
-/// Velocity Verlet (kick-drift-kick) as in LIGGGHTS fix nve/sphere (physics.md 7):
+/// Velocity Verlet (kick-drift-kick) as in LIGGGHTS fix nve/sphere (docs/model.md §6):
 /// v <- v + (dt/2) F/m ; x <- x + dt v ; forces ; v <- v + (dt/2) F/m. The same half kick
 /// advances the angular velocity with the torque and I = (2/5) m R^2 (isotropic spheres, no
 /// gyroscopic term). The update is computed in T, the precision mode's state scalar (the

@@ -85,7 +85,7 @@ HOPPER_HD inline void add(ForceTorque& out, const Contribution& c) {
     if constexpr (kFriction) out.torque = vec_cast<Real>(vec_cast<S>(out.torque) + vec_cast<S>(c.torque));
 }
 
-/// One particle-wall contact. Walls are spheres of infinite radius and mass (physics.md 5):
+/// One particle-wall contact. Walls are spheres of infinite radius and mass (docs/model.md §5):
 /// R* = R, m* = m, the wall at rest; `history` is the particle's own slot for this wall and is
 /// zeroed when the contact is open. The geometry is in S, the contact force in F (the
 /// precision mode's state and force scalars).
@@ -111,10 +111,10 @@ HOPPER_HD inline Contribution wall_contribution(const PairMaterial& mat, const W
 }
 
 /// Entry e of particle i's row: the pair in canonical orientation (lower id = body a), so the
-/// two rows that hold a pair compute bit-identical forces and histories (design.md
+/// two rows that hold a pair compute bit-identical forces and histories (docs/architecture.md
 /// "Deterministic"); the force and torque returned are those on i. The history of an open
 /// contact (partner gone or separated) is reset. The overlap and the pair's geometry are in
-/// FS::StateReal, the contact force in FS::ForceReal (design.md "Precision modes").
+/// FS::StateReal, the contact force in FS::ForceReal (docs/architecture.md "Precision modes").
 template <class FS>
 HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const ParticleView& p,
                                                int64_t i, const RowView& row, int32_t e) {

@@ -6,8 +6,8 @@ namespace hopper {
 
 /// Brings a stored tangential displacement xi into the tangent plane of the current normal n
 /// and restores its length (project and rescale; LAMMPS gk_rotate_rescale_vec, Luding 2008
-/// eq. 17; physics.md 4.1 step 1). Keeps |xi| exact under rigid rotation of the pair
-/// (validation.md V-11), unlike projection alone, which shrinks it by cos(angle) each step.
+/// eq. 17; docs/model.md §4 step 1). Keeps |xi| exact under rigid rotation of the pair
+/// (docs/validation.md V-11), unlike projection alone, which shrinks it by cos(angle) each step.
 template <class T = Real>
 HOPPER_HD inline Vec3T<T> rotate_history_into_plane(Vec3T<T> xi, Vec3T<T> n) {
     const T len2 = norm2(xi);
@@ -18,7 +18,7 @@ HOPPER_HD inline Vec3T<T> rotate_history_into_plane(Vec3T<T> xi, Vec3T<T> n) {
     return hd::sqrt(len2 / plen2) * projected;
 }
 
-/// Coulomb cap of the total tangential force (physics.md 4.1 step 3, convention 4.2(b)):
+/// Coulomb cap of the total tangential force (docs/model.md §4, step 3, the total cap):
 /// if |F_t| > cap, scale F_t onto the cone and store in xi only the elastic part,
 /// xi = -(F_t + gamma_t v_t) / k_t, so |F_t| <= mu max(F_n, 0) holds exactly.
 template <class T>
@@ -35,7 +35,7 @@ HOPPER_HD inline void coulomb_cap(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Sca
     xi = (T(-1) / kt) * (ft + gamma_t * vt);
 }
 
-/// Coulomb cap on the spring part only (physics.md 4.2(a), the LIGGGHTS convention): while
+/// Coulomb cap on the spring part only (docs/model.md §4, spring cap, the LIGGGHTS convention): while
 /// |k_t xi| <= cap the contact sticks and F_t keeps its dashpot (-k_t xi - gamma_t v_t, which
 /// may exceed the cap for a moment); beyond it the contact slides: xi is scaled back onto the
 /// cone and F_t = -k_t xi, exactly mu F_n against the accumulated slip, no dashpot.

@@ -11,7 +11,7 @@ namespace hopper {
 /// the orifice rim (radius r_o, z = 0) up to the cylinder (radius r_c) at z = cone_top_z
 /// = (r_c - r_o) tan(theta). The cylinder spans z >= cone_top_z. The baffle closes the orifice
 /// while it is in place: it covers the disc r < r_o of the orifice plane and nothing else
-/// (docs/model.md, "The baffle"). The cylinder's surface may slide
+/// (docs/model.md §5.1). The cylinder's surface may slide
 /// upward along the axis at cylinder_wall_speed (0 for the study): seen from the wall this is a
 /// base lowered at that speed, which mobilises the wall friction of a resting pile (validation
 /// V-18, Janssen); the wall's shape does not change.
@@ -35,7 +35,7 @@ constexpr int kWallSlots = 3;
 
 /// A particle-wall contact: distance from the closest wall point to the centre and the unit
 /// normal pointing from that wall point to the centre. Walls are spheres of infinite radius
-/// and mass (physics.md 5), so the overlap is R - distance. The wall functions compute in the
+/// and mass (docs/model.md §5), so the overlap is R - distance. The wall functions compute in the
 /// scalar of the position they get (the geometry is kept in double and rounded to it).
 template <class T = Real>
 struct WallContactT {
@@ -82,7 +82,7 @@ HOPPER_HD inline bool over_orifice(const FunnelGeometry& g, Vec3T<T> p) {
 
 /// Flat bottom (theta = 0): the plane z = 0 outside the orifice, r >= r_o; with the orifice
 /// covered by the closed baffle, the whole plane: floor and baffle are then one flat surface,
-/// one contact whichever side of the rim circle the centre is on (docs/model.md, "The baffle").
+/// one contact whichever side of the rim circle the centre is on (docs/model.md §5.1).
 template <class T = Real>
 HOPPER_HD inline WallContactT<T> flat_bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius,
                                                      bool orifice_covered = false) {
@@ -118,7 +118,7 @@ HOPPER_HD inline WallContactT<T> cone_contact(const FunnelGeometry& g, Vec3T<T> 
 
 /// The orifice rim: the circle of radius r_o in the plane z = 0. It acts on centres whose foot
 /// is off the bottom face on the orifice side (s < 0), so face and edge distances join
-/// continuously at s = 0 (physics.md 5, "orifice rim").
+/// continuously at s = 0 (docs/model.md §5).
 template <class T = Real>
 HOPPER_HD inline WallContactT<T> rim_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
     WallContactT<T> c;

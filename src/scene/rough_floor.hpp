@@ -6,7 +6,7 @@
 
 namespace hopper {
 
-/// The glued spheres of a rough floor (`funnel.floor: rough`, validation.md V-16): a
+/// The glued spheres of a rough floor (`funnel.floor: rough`, docs/validation.md V-16): a
 /// hexagonal monolayer of spheres of the particle diameter resting on the flat bottom (centres
 /// at z = r, neighbours touching), inside the cylinder and clear of the orifice (no sphere
 /// overhangs the opening). They take part in contacts as bodies of infinite mass and never

@@ -15,7 +15,7 @@ enum class PourMode {
     Given,    ///< an explicit list of particles (verification scenes)
 };
 
-/// The arithmetic of the contact forces and the integration (design.md "Precision modes").
+/// The arithmetic of the contact forces and the integration (docs/architecture.md "Precision modes").
 enum class Precision {
     Double,  ///< double throughout: the reference
     Mixed,   ///< positions, velocities, overlaps and the integration in double; contact forces in float
@@ -55,7 +55,7 @@ struct SceneDesc {
     MaterialDesc particle;
     MaterialDesc wall;  ///< defaults to the particle material
     bool clamp_tensile = false;
-    /// Coulomb cap on the spring part only (physics.md 4.2(a)); false: on the total force (4.2(b))
+    /// Coulomb cap on the spring part only (docs/model.md §4, spring cap); false: on the total force
     bool cap_spring_only = false;
 
     // funnel
@@ -64,7 +64,7 @@ struct SceneDesc {
     Real cone_angle_deg = 0;        ///< theta from the horizontal; 0 = flat bottom
     Real cylinder_wall_speed = 0;   ///< upward sliding speed of the cylinder's surface [m/s]
     /// A floor of glued spheres on the flat bottom (scene/rough_floor.hpp) instead of the
-    /// smooth plane: what holds a heap when rolling is free (validation.md V-16)
+    /// smooth plane: what holds a heap when rolling is free (docs/validation.md V-16)
     bool rough_floor = false;
 
     Real gravity = 9.81;  ///< along -z [m/s^2]

@@ -187,8 +187,8 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.clamp_tensile = contact.boolean("clamp_tensile", false);
     const std::string cap = contact.text("friction_cap", "total");
     if (cap != "total" && cap != "spring")
-        contact.fail("friction_cap", "'" + cap + "' is not a friction cap: use total (physics.md "
-                                     "4.2(b)) or spring (4.2(a))");
+        contact.fail("friction_cap", "'" + cap + "' is not a friction cap: use total (docs/model.md "
+                                     "§4: the total force) or spring (the spring alone)");
     s.cap_spring_only = cap == "spring";
     contact.reject_unknown_keys();
 
@@ -229,9 +229,9 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
 
     s.gravity = top.number("gravity", s.gravity);
     require(s.gravity >= 0, top, "gravity", "must be >= 0 (it acts along -z)");
-    // the time step in seconds or as a fraction of the Rayleigh time, "<x> t_R" (physics.md
+    // the time step in seconds or as a fraction of the Rayleigh time, "<x> t_R" (docs/model.md
     // 7.1), for the material as written; a stiffness softening then scales it by
-    // scale^(-2/5), which keeps dt / t_c (physics.md 8)
+    // scale^(-2/5), which keeps dt / t_c (docs/model.md §6)
     const std::string dt_text = top.text("time_step", "");
     if (dt_text.size() > 3 && dt_text.substr(dt_text.size() - 3) == "t_R") {
         try {

@@ -6,7 +6,7 @@
 
 namespace hopper {
 
-/// Transport between ranks (design.md "MPI is transport only"): the simulation reduces its
+/// Transport between ranks (docs/architecture.md "MPI is transport only"): the simulation reduces its
 /// global decisions through this interface and never calls MPI itself. SerialComm is the
 /// one-rank implementation; an MPI one lives in mpi/.
 class Comm {

@@ -28,7 +28,7 @@ struct RunHooks {
     std::function<bool(const StageState&, const Backend&)> suspend;
 };
 
-/// One replica of a scene from pour to clog (study.md "Procedure of one replica"): pour
+/// One replica of a scene from pour to clog (docs/model.md §7): pour
 /// (with the baffle closed), settle until the kinetic energy per particle falls below the
 /// threshold (or the settle time limit), open the baffle, discharge until the first clog, the
 /// funnel empties, or the time limit. Decisions are taken every check_every steps from

@@ -31,7 +31,7 @@ struct StageState {
     int64_t rest_exits = -1;       ///< exits since opening then
 };
 
-/// The scene's stage rules (study.md "Procedure of one replica"), derived once.
+/// The scene's stage rules (docs/model.md §7), derived once.
 struct StageRules {
     Real dt = 0;
     bool run_settle = true;

@@ -1,4 +1,4 @@
-// The hard cases that run on every backend (accuracy issue): impacts far faster than the pour's
+// The hard cases that run on every backend (docs/validation.md, "Hard cases"): impacts far faster than the pour's
 // at the study's dt = 5e-7 s, and a pile too soft for its weight, which the overlap watchdog
 // must stop (on the GPU from the device's own overlap reduction). Each case runs in every
 // precision mode.

@@ -100,7 +100,7 @@ TEST(HopperRun, ThreadCountDoesNotChangeABit) {
 }
 
 TEST(HopperRun, NeighbourSkinAndRebuildTimingDoNotChangeABit) {
-    // design.md: a rebuild changes only which non-touching pairs are listed
+    // docs/architecture.md: a rebuild changes only which non-touching pairs are listed
     SceneDesc s = tiny();
     const Finished a = run_replica(s);
     s.neighbor_skin = 0.3 * s.diameter;

@@ -1,4 +1,4 @@
-// V-18 (validation.md C, Janssen): in the study cylinder (D_c = 15 d, mu_w = 0.2) the base
+// V-18 (docs/validation.md C, Janssen): in the study cylinder (D_c = 15 d, mu_w = 0.2) the base
 // carries less than the weight of the grains, saturating as M_app = M_s (1 - exp(-M / M_s))
 // with M_s = rho_b pi D_c^3 / (16 K mu_w), once the wall friction is mobilised. The cylinder's
 // surface slides up at 1 mm/s (seen from the wall, a base lowered at that speed), which
@@ -171,7 +171,7 @@ TEST(Janssen, TheBaseLoadSaturatesWithTheFillAsJanssenSays) {
     for (const Fill& f : fills) {
         EXPECT_NEAR((f.base + f.wall) / f.weight, 1, 0.01) << f.grains << " grains: the loads do not balance the weight";
     }
-    EXPECT_GT(last.base / last.weight, 0.5) << "validation.md: 50-75 % at the study fill";
+    EXPECT_GT(last.base / last.weight, 0.5) << "docs/validation.md: 50-75 % at the study fill";
     EXPECT_LT(last.base / last.weight, 0.8);
     EXPECT_GT(r2, 0.99) << "the base load does not saturate like Janssen's law";
     EXPECT_GT(k_fit, 0.4);

@@ -1,4 +1,4 @@
-// A dense static pile held for a million steps (accuracy issue, hard cases): its kinetic
+// A dense static pile held for a million steps (docs/validation.md, "Hard cases"): its kinetic
 // energy never rises above the settled pile's, and no particle creeps into a wall.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Hertz-Mindlin force law against the formulas and numbers of physics.md sections 2-4.
+// Hertz-Mindlin force law against the formulas and numbers of docs/model.md §2-4.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,14 +10,14 @@
 using namespace hopper;
 
 namespace {
-// The study material (physics.md section 2): E = 70 GPa, nu = 0.25, e = 0.8, mu = 0.2.
+// The study material (docs/model.md §2): E = 70 GPa, nu = 0.25, e = 0.8, mu = 0.2.
 PairMaterial study() { return make_pair_material(70e9, 0.25, 70e9, 0.25, 0.8, 0.2, false); }
 constexpr Real kMass = 1.30900e-6, kRadius = 5e-4;
 }  // namespace
 
 TEST(Material, EffectivePropertiesOfTheStudy) {
     const PairMaterial m = study();
-    EXPECT_NEAR(m.y_star, 3.7333e10, 1e6);       // physics.md table, section 2
+    EXPECT_NEAR(m.y_star, 3.7333e10, 1e6);       // docs/model.md table, section 2
     EXPECT_NEAR(m.g_star, 8.000e9, 1e5);
     EXPECT_NEAR(m.beta_abs, 0.070850, 2e-6);
     const PairMaterial rigid = make_pair_material(70e9, 0.25, INFINITY, 0.25, 0.8, 0.2, false);
@@ -26,7 +26,7 @@ TEST(Material, EffectivePropertiesOfTheStudy) {
 }
 
 TEST(HertzMindlin, StiffnessesAndForceAtTabulatedOverlaps) {
-    // physics.md section 3 table: pp delta = 1e-7 m and 1e-6 m, pw delta = 1e-7 m
+    // docs/model.md §3 table: pp delta = 1e-7 m and 1e-6 m, pw delta = 1e-7 m
     const PairMaterial m = study();
     const Real rs_pp = kRadius / 2, ms_pp = kMass / 2;
     HertzStiffness k = hertz_stiffness(m, rs_pp, 1e-7);

@@ -1,5 +1,5 @@
-// Precision modes (design.md "Precision modes"): which arithmetic each mode really does, and the
-// start-up check of whether a mode resolves the scene's overlaps (physics.md 7.2).
+// Precision modes (docs/architecture.md "Precision modes"): which arithmetic each mode really does, and the
+// start-up check of whether a mode resolves the scene's overlaps (docs/model.md §6).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,7 +72,7 @@ TEST(Precision, ModesComputeInTheirScalar) {
     EXPECT_LT(relative(f.force, d.force), 1e-3);  // the overlap itself is known to 1e-3 in float
 }
 
-// A resting contact overlaps 6.4e-10 m (physics.md 7.2). At 4 cm from the origin float positions
+// A resting contact overlaps 6.4e-10 m (docs/model.md §6). At 4 cm from the origin float positions
 // are 3.7e-9 m apart, so float cannot see that overlap, while mixed keeps it in double and
 // gets the double force to float rounding.
 TEST(Precision, OnlyDoublePositionsResolveARestingContactFarFromTheOrigin) {
@@ -84,8 +84,8 @@ TEST(Precision, OnlyDoublePositionsResolveARestingContactFarFromTheOrigin) {
     EXPECT_GT(relative(f.force, d.force), 0.1) << "float resolved an overlap below its spacing";
 }
 
-// The start-up analysis of the study scene: the static and slow-impact overlaps of physics.md
-// 7.2 (6.4e-10 m and 9.2e-8 m), the float spacing at the pour height (2^-28 m at 40-64 mm), and
+// The start-up analysis of the study scene: the static and slow-impact overlaps of docs/model.md
+// §6 (6.4e-10 m and 9.2e-8 m), the float spacing at the pour height (2^-28 m at 40-64 mm), and
 // the verdicts: float cannot resolve the scene, mixed and double can, and the warning says why.
 TEST(Precision, StartUpCheckComparesOverlapsWithThePositionSpacing) {
     const std::string base = test::study_particles_yaml(0.8) + "  count: 5000\nfunnel:\n  diameter: 15 d\n  orifice_diameter: 3 d\npour:\n  height: 45 d\n";

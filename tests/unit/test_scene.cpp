@@ -57,7 +57,7 @@ TEST(Scene, StudyTimeStepRunsAndIsAboutOneRayleighTime) {
     const TimestepAnalysis a = analyse_timestep(s);
     EXPECT_FALSE(a.unstable());
     EXPECT_TRUE(a.coarse());                             // 5-12 steps per collision
-    EXPECT_NEAR(a.rayleigh_time, 5.116e-7, 0.001e-7);    // physics.md 7.1
+    EXPECT_NEAR(a.rayleigh_time, 5.116e-7, 0.001e-7);    // docs/model.md §6
     EXPECT_NEAR(s.time_step / a.rayleigh_time, 0.977, 0.001);
 }
 
@@ -84,7 +84,7 @@ TEST(Scene, DecompositionMethodIsSlabsOrGraph) {
 
 TEST(Scene, FrictionCapIsTotalOrSpring) {
     expect_error(kBase + "contact:\n  friction_cap: elastic\n", 10, "'elastic' is not a friction cap");
-    EXPECT_FALSE(parse_scene(kBase, "<t>").cap_spring_only) << "the total cap (physics.md 4.2(b)) by default";
+    EXPECT_FALSE(parse_scene(kBase, "<t>").cap_spring_only) << "the total cap (docs/model.md §4, total cap) by default";
     const SceneDesc s = parse_scene(kBase + "contact:\n  friction_cap: spring\n", "<t>");
     EXPECT_TRUE(s.cap_spring_only);
     EXPECT_TRUE(make_sim_params(s).particle_particle.cap_spring_only);
@@ -177,13 +177,13 @@ TEST(Scene, TimeStepAsAFractionOfTheRayleighTime) {
     const Real tr = rayleigh_time(s.radius(), s.density, s.particle.young_modulus, s.particle.poisson_ratio);
     EXPECT_DOUBLE_EQ(s.time_step, 0.5 * tr);
     EXPECT_DOUBLE_EQ(s.time_step_rayleigh, 0.5);
-    EXPECT_NEAR(tr, 5.116e-7, 0.002e-7);  // validation.md: t_R of the study material
+    EXPECT_NEAR(tr, 5.116e-7, 0.002e-7);  // docs/validation.md: t_R of the study material
     EXPECT_THROW(parse_scene(with_top("time_step: fast t_R\n"), "<t>"), SceneError);
     EXPECT_THROW(parse_scene(with_top("time_step: -1 t_R\n"), "<t>"), SceneError);
 }
 
 TEST(Scene, StiffnessSofteningScalesEAndTheTimeStep) {
-    // physics.md 8: t_c goes as E^(-2/5): E/100 allows dt x 6.31
+    // docs/model.md §6: t_c goes as E^(-2/5): E/100 allows dt x 6.31
     const SceneDesc s = parse_scene(with_top("young_modulus_scale: 0.01\ntime_step: 5.0e-7\n"), "<t>");
     EXPECT_DOUBLE_EQ(s.particle.young_modulus, 70e9 * 0.01);
     EXPECT_DOUBLE_EQ(s.wall.young_modulus, 70e9 * 0.01);

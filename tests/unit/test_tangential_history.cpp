@@ -1,4 +1,4 @@
-// Tangential history transport (physics.md 4.1; validation.md V-11).
+// Tangential history transport (docs/model.md §4; docs/validation.md V-11).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,7 +65,7 @@ TEST(TangentialHistory, CapStoresOnlyTheElasticPart) {
     EXPECT_NEAR(rebuilt.y, ft.y, 1e-14);
 }
 
-// physics.md 4.2(a): the spring alone is checked against the cap
+// docs/model.md §4, spring cap: the spring alone is checked against the cap
 TEST(TangentialHistory, SpringCapLetsAStickingDashpotExceedTheCapAndSlidesWithoutIt) {
     const double kt = 100, gamma = 2, cap = 1;
     const Vec3 vt{0.5, 0, 0};

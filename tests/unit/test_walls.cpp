@@ -1,4 +1,4 @@
-// Wall distances, normals and the orifice rim (physics/walls.hpp, physics.md section 5).
+// Wall distances, normals and the orifice rim (physics/walls.hpp, docs/model.md §5).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The closed baffle covers the orifice and nothing else (docs/model.md, "The baffle"): a
+// The closed baffle covers the orifice and nothing else (docs/model.md §5.1): a
 // grain on a flat bottom has one bottom contact wherever it rests, the force is continuous as
 // it slides across the rim circle, opening disturbs no floor contact, and on a cone the
 // baffle is the orifice disc meeting the face in a concave corner.
@@ -36,7 +36,7 @@ pour:
 }
 
 /// Single-contact Hertz overlap of the sphere resting on a same-material plane:
-/// delta = (3 m g / (4 E* sqrt(R)))^(2/3) (docs/model.md, "Contact law").
+/// delta = (3 m g / (4 E* sqrt(R)))^(2/3) (docs/model.md §3).
 Real single_contact_overlap() {
     const Real y_star = effective_young(70e9, 0.25, 70e9, 0.25);
     return std::pow(3 * kMass * kG / (4 * y_star * std::sqrt(kR)), 2.0 / 3.0);

@@ -1,6 +1,6 @@
 // The particle-impact benchmarks of Chung & Ooi (2011, Granular Matter 13, 643-656) through
 // the whole engine (scene -> CPU backend -> velocity Verlet), with the parameters, expected
-// values and tolerances of validation.md section A (V-01 to V-08). Five checks are DISABLED_
+// values and tolerances of docs/validation.md A (V-01 to V-08). Five checks are DISABLED_
 // with the measured discrepancy and its cause written beside them. Gravity is off; "rigid
 // plane" is the closed baffle with walls.young_modulus = inf.
 #include <gtest/gtest.h>
@@ -24,7 +24,7 @@ struct Body {
     Real diameter = 0, density = 0;  ///< 0: the scene's particle
 };
 
-/// Hertz contact time 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (validation.md, head of the file).
+/// Hertz contact time 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (docs/validation.md, head of the file).
 Real hertz_contact_time(Real m_star, Real r_star, Real y_star, Real v) {
     return 2.868 * std::pow(m_star * m_star / (r_star * y_star * y_star * v), 0.2);
 }
@@ -288,20 +288,20 @@ TEST(ChungOoi, DISABLED_Test5CompliantBranchAsDigitized) {
 
 // V-06: no centre tangential velocity, initial spin only (R = 0.1 m, V_n = 0.2 m/s, e = 0.5,
 // mu = 0.4): beta = X - 1 in gross sliding (X <= 1); the compliant branch within 0.03.
-// NOT MET by the contact law of physics.md 4.1 (convention 4.2(b)): with e = 0.5 the dashpot
+// NOT MET by the contact law of docs/model.md §4 (the total cap): with e = 0.5 the dashpot
 // term gamma_t v_t at contact onset exceeds the Coulomb cap, the elastic part backed out,
 // xi = -(F_t + gamma_t v_t)/k_t, then points against the slip, and as k_t grows on loading the
 // spring pushes the wrong way for ~14 of 216 steps: the tangential impulse is 0.915 mu P at
 // X = 0.187 (beta = -0.823 against -0.807) and 0.848 mu P at X = 0.765. With e = 0.98 the
-// impulse is mu P exactly. Disabled: neither cap of physics.md 4.2 meets it at e = 0.5 (the
-// decision and the measurements: docs/verification.md).
+// impulse is mu P exactly. Disabled: neither cap of docs/model.md §4 meets it at e = 0.5 (the
+// decision and the measurements: docs/validation.md).
 namespace {
 void spin_impact_follows_the_rigid_body_law(const char* friction_cap) {
     const Material al_alloy{70e9, 0.33, 2700};
     const Real R = 0.1, vn = 0.2, e = 0.5, mu = 0.4;
     // The rigid-body law needs the normal impulse to be compressive throughout: with the
-    // tensile clamp (physics.md 3.2) it is, and X takes the rebound's own restitution. (Without
-    // it the damped force's tensile tail carries no friction, physics.md 4.3, and the
+    // tensile clamp (docs/model.md §3) it is, and X takes the rebound's own restitution. (Without
+    // it the damped force's tensile tail carries no friction, docs/model.md §4, and the
     // tangential impulse exceeds mu times the normal one.)
     auto beta_at = [&](Real X, Real* x_measured = nullptr) {
         const Real vst = 3.5 * mu * (1 + e) * vn / X;  // contact-point speed from the spin
@@ -328,14 +328,14 @@ void spin_impact_follows_the_rigid_body_law(const char* friction_cap) {
 
 TEST(ChungOoi, DISABLED_Test6ObliqueImpactVaryingSpin) { spin_impact_follows_the_rigid_body_law("total"); }
 
-// V-06 with the cap on the spring part (physics.md 4.2(a), `contact.friction_cap: spring`):
+// V-06 with the cap on the spring part (docs/model.md §4, spring cap, `contact.friction_cap: spring`):
 // not met either, the other way: the sticking dashpot exceeds the cap at onset and the
 // tangential impulse exceeds mu P (beta = -0.788 at X = 0.187 against -0.807; the compliant
 // branch at X = 5.77 gives -0.074 against -0.162).
 TEST(ChungOoi, DISABLED_Test6ObliqueImpactVaryingSpinSpringCap) { spin_impact_follows_the_rigid_body_law("spring"); }
 
 // What holds for both: in gross sliding the rigid-body beta = X - 1 lies between the two caps'
-// results, the total cap (4.2(b)) short of the friction impulse mu P and the spring cap (a)
+// results, the total cap short of the friction impulse mu P and the spring cap (a)
 // over it, both by less than 20 % at this strong damping (e = 0.5; 17 % for the total cap at
 // X = 0.551).
 TEST(ChungOoi, Test6SlidingImpulseLiesBetweenTheTwoCaps) {
@@ -404,13 +404,13 @@ void slipping_spheres_slide_as_a_rigid_body(const char* friction_cap) {
 
 TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBody) { slipping_spheres_slide_as_a_rigid_body("total"); }
 
-// V-07 (b) with the cap on the spring part (physics.md 4.2(a)): not met (V_t' = 0.135 m/s)
+// V-07 (b) with the cap on the spring part (docs/model.md §4, spring cap): not met (V_t' = 0.135 m/s)
 TEST(ChungOoi, DISABLED_Test7SlippingSpheresSlideAsARigidBodySpringCap) {
     slipping_spheres_slide_as_a_rigid_body("spring");
 }
 
 // V-08: as V-06, but the target is a second free sphere, 5 R and 1000 times denser (the
-// PySPH emulation validation.md names): beta = X - 1 in gross sliding whatever the size and
+// PySPH emulation docs/validation.md names): beta = X - 1 in gross sliding whatever the size and
 // mass ratio. The contact of two sizes (R*, m*, the lever arms R - dn/2 of each) must give
 // what the plane gives: the same bracket of the two caps around the rigid-body law, and a
 // result that tends to Test 6's (measured: within 5e-4 of it; asserted within 0.002).

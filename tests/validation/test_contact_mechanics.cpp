@@ -1,4 +1,4 @@
-// Contact mechanics of the study sphere through the engine (validation.md V-10, V-12, V-13,
+// Contact mechanics of the study sphere through the engine (docs/validation.md V-10, V-12, V-13,
 // V-14): sliding oblique impacts, Hertz and Mindlin oscillation periods, conservation of
 // momentum and angular momentum, sliding-to-rolling on a plane.
 #include <gtest/gtest.h>
@@ -32,7 +32,7 @@ pour:
                        dt, gravity, particle);
 }
 
-/// Static overlap of the sphere resting on a same-material plane (validation.md V-12).
+/// Static overlap of the sphere resting on a same-material plane (docs/validation.md V-12).
 Real static_overlap() {
     const Real y_star = effective_young(70e9, 0.25, 70e9, 0.25);
     return std::pow(kMass * kG / (4.0 / 3.0 * y_star * std::sqrt(kR)), 2.0 / 3.0);
@@ -41,7 +41,7 @@ Real static_overlap() {
 }  // namespace
 
 TEST(ContactMechanics, StaticOverlapOfARestingSphere) {
-    EXPECT_NEAR(static_overlap(), 5.106e-10, 0.002e-10);  // validation.md V-12
+    EXPECT_NEAR(static_overlap(), 5.106e-10, 0.002e-10);  // docs/validation.md V-12
 }
 
 // V-10: sliding oblique impact, psi2 = psi1 - 7 and R omega' = 2.5 mu (1 + e) V_n, at the

@@ -1,4 +1,4 @@
-// Energy balance of a closed funnel (validation.md V-15): with e = 1 and mu = 0 the total
+// Energy balance of a closed funnel (docs/validation.md V-15): with e = 1 and mu = 0 the total
 // energy (kinetic + potential + elastic contact energy) is conserved within the integrator's
 // error; with damping and friction it never grows.
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@ using namespace hopper;
 
 namespace {
 
-/// Elastic energy of a Hertz contact, (8/15) Y* sqrt(R*) delta^(5/2) (validation.md V-15).
+/// Elastic energy of a Hertz contact, (8/15) Y* sqrt(R*) delta^(5/2) (docs/validation.md V-15).
 Real hertz_energy(Real y_star, Real r_star, Real dn) {
     return dn > 0 ? 8.0 / 15.0 * y_star * std::sqrt(r_star) * std::pow(dn, 2.5) : 0;
 }
@@ -77,7 +77,7 @@ pour:
 }  // namespace
 
 TEST(Energy, ElasticFrictionlessBoxConservesEnergy) {
-    // 1e5 steps at dt = 1e-7 (0.2 t_R): validation.md V-15 expects |dE/E| < 1e-3; we hold the
+    // 1e5 steps at dt = 1e-7 (0.2 t_R): docs/validation.md V-15 expects |dE/E| < 1e-3; we hold the
     // drift to 1e-4 of the initial kinetic energy, the energy that moves through contacts
     // (measured: 1e-5).
     test::Engine e(test::scene(box_scene(1.0, 0.0, 1e-7)));

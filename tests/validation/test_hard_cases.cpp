@@ -1,4 +1,4 @@
-// Hard cases that must stay numerically stable (accuracy issue): particles on the edges where
+// Hard cases that must stay numerically stable (docs/validation.md, "Hard cases"): particles on the edges where
 // two wall pieces meet, the overlap measure and the energy watchdog (the fast impacts and the
 // overlap watchdog run on every backend: tests/backend/test_hard_cases_on_backends.cpp).
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Single impacts through the whole engine (scene -> CPU backend -> velocity Verlet) against
-// the analytic Hertz results (physics.md 3.1, 7.2; validation.md V-03, V-04, V-09).
+// the analytic Hertz results (docs/model.md §3 and §6; docs/validation.md V-03, V-04, V-09).
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
@@ -77,7 +77,7 @@ constexpr Real kMass = 1.30900e-6, kRadius = 5e-4;
 
 }  // namespace
 
-// physics.md 7.2 / validation.md V-09: elastic maximum overlap and contact time within 1 %.
+// docs/model.md §6 / docs/validation.md V-09: elastic maximum overlap and contact time within 1 %.
 TEST(Impact, HeadOnElasticReachesHertzOverlapAndContactTime) {
     const Real y_star = effective_young(70e9, 0.25, 70e9, 0.25);
     for (const bool pair : {true, false}) {
@@ -89,7 +89,7 @@ TEST(Impact, HeadOnElasticReachesHertzOverlapAndContactTime) {
             SCOPED_TRACE(fmt::format("{} at {} m/s", pair ? "pp" : "pw", v));
             EXPECT_NEAR(o.max_overlap / dmax, 1, 0.01);
             EXPECT_NEAR(o.contact_time / tc, 1, 0.01);
-            // the tabulated values of validation.md V-09
+            // the tabulated values of docs/validation.md V-09
             if (pair && v == 1.0) {
                 EXPECT_NEAR(dmax, 1.016e-6, 0.001e-6);
             }
@@ -102,7 +102,7 @@ TEST(Impact, HeadOnElasticReachesHertzOverlapAndContactTime) {
     }
 }
 
-// physics.md 3.1 and 3.2: the 2 sqrt(5/6) damping reproduces e = 0.8 exactly without the tensile
+// docs/model.md §3 and 3.2: the 2 sqrt(5/6) damping reproduces e = 0.8 exactly without the tensile
 // clamp (0.5 % allowed) and gives 0.8081 with it; delta_max x0.918 and t_c x1.025 of elastic.
 TEST(Impact, HeadOnDampedGivesTheSetRestitution) {
     const Real y_star = effective_young(70e9, 0.25, 70e9, 0.25);
@@ -122,7 +122,7 @@ TEST(Impact, HeadOnDampedGivesTheSetRestitution) {
     }
 }
 
-// validation.md V-09: at the study's dt = 5e-7 s the restitution over entry phases stays in
+// docs/validation.md V-09: at the study's dt = 5e-7 s the restitution over entry phases stays in
 // the computed band and its mean within 0.003 of 0.8.
 TEST(Impact, StudyTimeStepRestitutionBand) {
     for (const bool pair : {true, false}) {
@@ -149,7 +149,7 @@ TEST(Impact, StudyTimeStepRestitutionBand) {
 }
 
 namespace {
-// validation.md V-04: Al oxide sphere (R = 2.5 mm) at 3.9 m/s onto a rigid plane, e = 0.98,
+// docs/validation.md V-04: Al oxide sphere (R = 2.5 mm) at 3.9 m/s onto a rigid plane, e = 0.98,
 // mu = 0.092, incidence theta from the normal.
 std::string oblique_scene(Real theta_deg) {
     const Real v = 3.9, t = theta_deg * M_PI / 180;
@@ -195,7 +195,7 @@ TEST(Impact, ObliqueOnAPlaneSlidingRegimeIsAnalytic) {
 }
 
 TEST(Impact, ObliqueOnAPlaneStickRegimeShowsTangentialCompliance) {
-    // digitized reference of validation.md V-04 (+-5 %); rigid rolling would give 5/7 = 0.714
+    // digitized reference of docs/validation.md V-04 (+-5 %); rigid rolling would give 5/7 = 0.714
     const struct { Real theta, et; } ref[] = {{15.0, 0.624}, {20.1, 0.616}, {25.0, 0.634}};
     for (const auto& c : ref) {
         SCOPED_TRACE(fmt::format("theta = {} deg", c.theta));

@@ -1,7 +1,7 @@
 // The rough floor (funnel.floor: rough): glued spheres of infinite mass on the flat bottom.
-// An impact on one gives the Hertz sphere-sphere contact with m* = m (physics.md 3.1, 7.2: R* =
+// An impact on one gives the Hertz sphere-sphere contact with m* = m (docs/model.md §3 and §6: R* =
 // R/2, the restitution e); a grain in a pocket of three of them stays there, where on the
-// smooth plane it rolls on (no rolling resistance: validation.md V-14, V-16).
+// smooth plane it rolls on (no rolling resistance: docs/validation.md V-14, V-16).
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
@@ -110,7 +110,7 @@ TEST(RoughFloor, ImpactOnAGluedSphereIsAHertzContactWithTheGrainsMass) {
 
 // A grain dropped with a sideways speed over a pocket of three floor spheres settles in it, at
 // the pocket's height r + d sqrt(2/3) above the plane; on the smooth plane the same grain rolls
-// away (5/7 of its sliding speed, validation.md V-14), which is why a heap needs the rough floor.
+// away (5/7 of its sliding speed, docs/validation.md V-14), which is why a heap needs the rough floor.
 TEST(RoughFloor, AGrainStaysInAPocketWhereThePlaneLetsItRoll) {
     const Real row = kD * std::sqrt(3.0) / 2;
     const Vec3 pocket{4.5 * kD, row / 3, kRadius + kD * std::sqrt(2.0 / 3.0)};
