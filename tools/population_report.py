@@ -158,9 +158,10 @@ def series_figures(out, tag, members, configs, rows, clogged, card):
     err = (fhi - flo) / (2 * 1.96)
     laws = mx.fit_laws(D, flow, err)  # unbounded means (no flow clogged) left out
     # intervals of Dc and gamma: the law refitted to each bootstrap draw of the flows' means
-    boots = [r.get("_boot_flow") for r in R]
+    boots = [r.get("_boot_flow") if np.isfinite(r["flow_mean"]) else "unbounded" for r in R]
     if "power" in laws and all(b is not None for b in boots):
-        n = min(len(b) for b in boots)
+        n = min((len(b) for b in boots if not isinstance(b, str)), default=0)
+        boots = [np.full(n, np.inf) if isinstance(b, str) else b for b in boots]  # left out, as above
         draws = []
         for j in range(n):
             refit = mx.fit_laws(D, np.array([b[j] for b in boots]), err, start=laws).get("power")
