@@ -1,8 +1,8 @@
-# Beverloo's discharge rate (docs/validation.md V-17), at the scale one lease affords: 30,000 study
-# spheres (Table 1 material, softened to E = 0.7 GPa with dt scaled, which moved the D = 6 d rate
+# Beverloo's discharge rate (docs/validation.md V-17), in a 30 d silo: 30,000 study
+# spheres (the study material, softened to E = 0.7 GPa with dt scaled, which moved the D = 6 d rate
 # by 1 % in docs/accuracy.md) in a flat-bottomed silo of D0 = 30 d, filled to about 37 d
-# (1.2 D0) as a loose lattice that falls and settles, then drained through the orifice (swept
-# over 6-10 d by tools/device_bulk.sh). A fill of 11 d measured 20 % less over 20-70 % than over
+# (1.2 D0) as a loose lattice that falls and settles, then drained through the orifice (each outlet
+# of 6-10 d a run: bench/results/beverloo.md). A fill of 11 d measured 20 % less over 20-70 % than over
 # 10-40 %: the rate needs the fill height. `hopper run` records the discharge curve (/discharge) and
 # `tools/beverloo` fits W = C rho_b sqrt(g) (D - k d)^(5/2) over 20-70 % of the mass.
 particles:
@@ -33,7 +33,7 @@ discharge:
   clog_window: 0.2
   clog_speed: 5.0e-3
   clog_region: 3
-  time_limit: 4.0         # s; tools/device_bulk.sh sets it per outlet, past 70 % of the mass
+  time_limit: 4.0         # s; set per outlet, past 70 % of the mass (bench/results/beverloo.md)
 output:
   check_every: 200
   snapshot_every: 100000  # one snapshot of the settled bed before the opening gives phi

@@ -1,8 +1,8 @@
 # Beverloo's discharge rate (docs/validation.md V-17) in docs/validation.md's own silo: D0 = 40 d, so
 # D0 >= D + 30 d for every outlet up to 10 d, filled to about 1.2 D0. 70,000 study spheres
-# (Table 1 material, softened to E = 0.7 GPa with dt scaled, as input/beverloo.yaml) fall from
-# a loose lattice and settle to about 49 d (phi ~ 0.6), then drain through the orifice, swept
-# over 5-10 d by `SILO=input/beverloo_40d.yaml tools/device_bulk.sh`. The 30 d silo of
+# (the study material, softened to E = 0.7 GPa with dt scaled, as input/beverloo.yaml) fall from
+# a loose lattice and settle to about 49 d (phi ~ 0.6), then drain through the orifice, one run
+# per outlet of 5-10 d (bench/results/beverloo.md). The 30 d silo of
 # input/beverloo.yaml gave the exponent 2.77 +- 0.07 with k free over 6-10 d; this one adds the
 # 5 d outlet, which carries most of the curve's bend, and the wall distance docs/validation.md asks.
 particles:
@@ -33,7 +33,7 @@ discharge:
   clog_window: 0.2
   clog_speed: 5.0e-3
   clog_region: 3
-  time_limit: 4.0         # s; tools/device_bulk.sh sets it per outlet, past 70 % of the mass
+  time_limit: 4.0         # s; set per outlet, past 70 % of the mass (bench/results/beverloo.md)
 output:
   check_every: 200
   snapshot_every: 100000  # one snapshot of the settled bed before the opening gives phi

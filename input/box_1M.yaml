@@ -1,5 +1,5 @@
 # A million-particle box for the GPU benchmark (`hopper bench --backend cuda --large ...`):
-# the study's material and time step (Table 1), a wide flat-bottomed cylinder filled with a
+# the study's material and time step (the study setting), a wide flat-bottomed cylinder filled with a
 # loose lattice released in place; the pile has fallen for 0.04 s when it is timed (the top
 # layer drops about 7 d, so the bed is dense below and still compacting above).
 particles:

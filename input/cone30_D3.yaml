@@ -1,5 +1,5 @@
 # Conical funnel of the study (docs/model.md §8): theta = 30 degrees from the horizontal, D = 3 d,
-# D0 = 15 d, 5,000 spheres of d = 1 mm, Table 1 material, dt = 5e-7 s, double precision.
+# D0 = 15 d, 5,000 spheres of d = 1 mm, the study material, dt = 5e-7 s, double precision.
 particles:
   count: 5000
   diameter: 1.0e-3        # m

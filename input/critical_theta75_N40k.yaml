@@ -1,5 +1,5 @@
 # Critical-angle run of the study (docs/model.md §8): 40,000 spheres, theta = 75 degrees from the horizontal, D = 3 d,
-# D0 = 15 d, d = 1 mm, Table 1 material, dt = 5e-7 s, double precision. For several ranks:
+# D0 = 15 d, d = 1 mm, the study material, dt = 5e-7 s, double precision. For several ranks:
 #   mpirun -np K hopper run input/critical_theta75_N40k.yaml   (one GPU or CPU runs it today; mpi/README.md says what the decomposition adds)
 particles:
   count: 40000

@@ -1,5 +1,5 @@
 # The drained angle of repose (docs/validation.md V-16, the emptying method): 9,000 study spheres
-# (Table 1 material, dt = 5e-7 s) settled in a wide flat-bottomed funnel, D0 = 30 d, and
+# (the study material, dt = 5e-7 s) settled in a wide flat-bottomed funnel, D0 = 30 d, and
 # drained through a 6 d orifice, too wide to clog. The flow stops when the grains left on the
 # floor form a crater at the angle of repose from the orifice rim to the wall; the last
 # snapshot holds it and `tools/repose` fits its slope. Variants: young_modulus_scale and

@@ -1,7 +1,7 @@
 # Time-step and stiffness invariance of the avalanche sizes (docs/validation.md V-19; the ensemble
-# probe of docs/accuracy.md): the study's D = 3 d flat funnel at dt = 5e-7 s (Table 1) and
+# probe of docs/accuracy.md): the study's D = 3 d flat funnel at dt = 5e-7 s (the study setting) and
 # 1e-7 s, each with E = 70 GPa and with E = 7 GPa (young_modulus_scale 0.1, which scales the
-# time step by 2.5). Compare with `tools/invariance RESULTS.h5`: configuration 0 is Table 1.
+# time step by 2.5). Compare with `tools/invariance RESULTS.h5`: configuration 0 is the study setting (docs/model.md §8).
 # V-19 asks for 2000 replicas per variant; 200 give <s> to about 7 %.
 scene: ../flat_D3.yaml
 replicas: 200

@@ -6,7 +6,7 @@
 
 namespace hopper {
 
-/// A wall-clock budget for one run of a study (a batch job's time limit, a lease on a GPU):
+/// A wall-clock budget for one run of a study (a batch job's time limit):
 /// a slot takes a new replica only while that replica is expected to end within the budget,
 /// so the pool drains instead of leaving replicas half done, and the run suspends once the
 /// budget is spent. Times are seconds since the run started (passed in, so it is clock-free).

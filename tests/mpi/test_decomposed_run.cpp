@@ -289,7 +289,7 @@ void expect_one_rank_row(BackendKind kind) {
 TEST(DecomposedRun, HopperRowMatchesOneRank) { expect_one_rank_row(BackendKind::Cpu); }
 
 // The GPU path: device gather of the ghost refreshes, staged through pinned memory. (Ranks
-// sharing one GPU time-slice it, so a whole hopper run is left to tools/device_check.sh.)
+// sharing one GPU time-slice it, so a whole hopper run is the gpu test gpu_split_run_equals_the_cpu_run.)
 TEST(DecomposedRunGpu, ParticlesMatchOneRankCpuBitForBit) {
     REQUIRE_GPU();
     const Comm& comm = world_comm();
