@@ -62,3 +62,10 @@ with h5py.File(src, "r") as f, h5py.File(none, "r") as g, h5py.File(last, "r") a
     assert h["snapshots/000000000900/position"].dtype == np.float32
     assert np.allclose(h["snapshots/000000000900/position"][...], f["snapshots/000000000900/position"][...], rtol=1e-6)
 print("--keep none and --keep last --float32 cut as asked")
+# --curve-points: the discharge curve thinned to about N samples, its first and last kept
+thin = os.path.join(work, "thin.h5")
+subprocess.run([tool, src, thin, "--curve-points", "4"], check=True)
+with h5py.File(src, "r") as f, h5py.File(thin, "r") as g:
+    t, u = f["discharge/time"][...], g["discharge/time"][...]
+    assert len(u) == 4 and u[0] == t[0] and u[-1] == t[-1], u
+print("--curve-points thins the curve")
