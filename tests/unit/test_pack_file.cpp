@@ -69,6 +69,8 @@ TEST(PackFile, DeepOverlapsAreRefusedWithTheIds) {
     EXPECT_NE(e.find("id 101 at (-0.00405"), std::string::npos) << e;
     EXPECT_NE(e.find("overlaps id 100"), std::string::npos) << e;
     EXPECT_NE(e.find("by 0.05 d"), std::string::npos) << e;
+    write_csv(kDir + "/pack_deeper.csv", 4, 5 * d, 0.1 * d);
+    EXPECT_NE(error_of(scene_with("  mode: file\n  file: pack_deeper.csv\n")).find("by 0.1 d"), std::string::npos);
     // a larger tolerance accepts them
     EXPECT_NO_THROW(parse_scene(scene_with("  mode: file\n  file: pack_deep.csv\n  overlap_tolerance: 0.06 d\n"),
                                 kDir + "/pack_scene.yaml"));
