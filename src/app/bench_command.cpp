@@ -103,6 +103,7 @@ StageTimings time_stages(Backend& backend, const SimState& start, const BenchOpt
     r.z_settle = coordination(now);
     r.listed_settle = listed_per_particle(now);
     r.settle = time_steps(backend, c, o.steps);
+    if (o.settling_only) return r;
     backend.set_baffle(false);
     backend.advance(o.discharge_lead_steps, c);
     backend.store(now);
@@ -142,6 +143,7 @@ void bench_cuda(const BenchOptions& o, const SceneDesc& base, const SimState& pi
                "| particle-steps/s |\n|---|---|---|---|---|---|---|\n");
     double listed = 0;  // of the friction variant's rows (a cached pile keeps none)
     for (const bool friction : {true, false}) {
+        if (!friction && o.settling_only) break;
         SceneDesc scene = base;
         if (!friction) scene.particle.friction = scene.wall.friction = 0;
         const SimState start = friction ? pile : without_friction(pile);
@@ -314,10 +316,12 @@ void bench_cpu(const BenchOptions& o, const SceneDesc& base, const SimState& pil
             const StageTimings st = time_stages(*backend, start, o);
             const char* name = friction ? "friction" : "frictionless";
             for (const auto& [stage, t, z] : {std::tuple{"settling", st.settle, st.z_settle},
-                                              std::tuple{"discharge", st.discharge, st.z_discharge}})
+                                              std::tuple{"discharge", st.discharge, st.z_discharge}}) {
+                if (o.settling_only && std::string(stage) != "settling") continue;
                 fmt::print("| {} | {} | {} | {} | {:.2f} | {:.1f} | {:.1f} | {:.3e} |\n", name,
                            threads, stage, t.particles, z, t.rebuilds_per_1000, t.us_per_step,
                            t.particle_steps_per_s);
+            }
             std::fflush(stdout);
         }
     }

@@ -29,6 +29,7 @@ struct BenchOptions {
     int64_t warmup_steps = 2000;
     int64_t steps = 3000;
     int64_t discharge_lead_steps = 20000;  ///< steps after opening before discharge is timed
+    bool settling_only = false;            ///< CPU: the friction variant settling, nothing else (peer benchmarks)
     std::string pile;  ///< cached settled pile; default <scene stem>.pile.h5
     std::string backend = "cpu";
     std::vector<int> replicas = {1, 8, 64, 256, 1024};  ///< pool sizes (CUDA)
