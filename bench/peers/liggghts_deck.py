@@ -51,6 +51,7 @@ units si
 read_data {out}/pack.data
 neighbor {skin:.9g} bin
 neigh_modify delay 0
+hard_particles yes
 fix m1 all property/global youngsModulus peratomtype {float(p['young_modulus']):.9g}
 fix m2 all property/global poissonsRatio peratomtype {float(p['poisson_ratio']):.9g}
 fix m3 all property/global coefficientRestitution peratomtypepair 1 {float(p['restitution']):.9g}

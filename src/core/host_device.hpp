@@ -7,3 +7,14 @@
 #else
 #define HOPPER_HD
 #endif
+
+/// HOPPER_FORCE_INLINE asks the compiler to inline a small hot function whatever its size
+/// heuristics say (the per-contact physics, called once per contact per step; inlined, its
+/// arguments stay in registers).
+#if defined(__CUDACC__)
+#define HOPPER_FORCE_INLINE __forceinline__
+#elif defined(__GNUC__)
+#define HOPPER_FORCE_INLINE inline __attribute__((always_inline))
+#else
+#define HOPPER_FORCE_INLINE inline
+#endif

@@ -61,7 +61,7 @@ private:
             rebuild(old_rows, old_of_new);
             ++c.rebuilds;
         }
-        compute_forces<FS>(prm, m_baffle_closed, p, m_state.rows);
+        compute_forces<FS>(prm, m_baffle_closed, p, m_state.rows, m_pairs);
         second_kick<FS>(prm, p);
     }
 
@@ -76,6 +76,7 @@ private:
     SimParams m_params;
     SimState m_state;
     std::vector<Vec3> m_reference;  ///< positions at the last rebuild
+    PairScratch m_pairs;  ///< compute_forces' scratch
     bool m_baffle_closed = true;
 };
 

@@ -42,7 +42,7 @@ public:
     }
 
     void second_half(LocalState& s, bool baffle_closed) {
-        compute_forces<FS>(m_params, baffle_closed, s.p, s.rows, s.owned.data());
+        compute_forces<FS>(m_params, baffle_closed, s.p, s.rows, m_pairs, s.owned.data());
         second_kick<FS>(m_params, s.p, s.owned.data());
     }
 
@@ -93,6 +93,7 @@ public:
 
 private:
     SimParams m_params;
+    PairScratch m_pairs;  ///< compute_forces' scratch
     bool m_baffle_closed = true;
 };
 

@@ -11,27 +11,94 @@
 
 namespace hopper {
 
-/// Contact, wall and gravity forces on every moving particle (a glued one needs none): one
-/// loop iteration per particle over its own row (particle_forces), so no two iterations write
-/// the same memory and there are no atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
+/// compute_forces' scratch, kept between steps: per pair slot (ContactRows::pair_slot), the
+/// pair's contribution (zeros while it is open).
+struct PairScratch {
+    std::vector<PairContribution> pairs;
+};
+
+/// Contact, wall and gravity forces on every moving particle (a glued one needs none). Each
+/// pair is computed once, by its body a (the lower index) into its slot of the half list
+/// (ContactRows::pair_slot), and its history copied to the partner's row; then each particle
+/// sums gravity, its entries in partner order (each from its pair's slot) and its walls: the
+/// same contributions in the same order as particle_forces, so the same bits
+/// (docs/architecture.md "Deterministic"). An entry whose body a gets no forces here (glued,
+/// removed, a ghost) or has no slot is computed in the second loop by its own row. Each loop
+/// iteration writes only its own particle's entries and slots and the mirrors of the pairs it
+/// owns: no atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
 template <class FS>
 void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
-                    const uint8_t* owned = nullptr) {
+                    PairScratch& scratch, const uint8_t* owned = nullptr) {
+    constexpr bool kF = FS::kFriction;
+    using S = typename FS::StateReal;
     const int64_t n = static_cast<int64_t>(p.size());
-    const ParticleView view{p.position.data(), p.velocity.data(),
-                            FS::kFriction ? p.omega.data() : nullptr, p.radius.data(),
-                            p.mass.data(), p.active.data(), p.id.data()};
+    // every CPU store is in id order (ParticleStore, LocalState), so index order is id order:
+    // the view needs no ids, body a of a pair is its lower index, and a row sorted by partner
+    // lists the partners of lower index (i is b) first
+    const ParticleView view{p.position.data(), p.velocity.data(), kF ? p.omega.data() : nullptr,
+                            p.radius.data(), p.mass.data(), p.active.data(), nullptr};
     const ForceParams fp = force_params(prm);
+    const bool halved = rows.pair_slot.size() == rows.partner.size();
+    const int32_t* partner = rows.partner.data();
+    const int32_t* slot = halved ? rows.pair_slot.data() : nullptr;
+    const int64_t* mirror = halved ? rows.mirror.data() : nullptr;
+    PairContribution* pairs = nullptr;
+    if (halved) {
+        scratch.pairs.resize(rows.pairs);
+        pairs = scratch.pairs.data();
+    }
+    const auto gets_forces = [&](int64_t i) {
+        return p.active[i] == kMovingParticle && (!owned || owned[i]);
+    };
+    // the pairs whose body a gets forces, each into its slot
+    if (halved) {
+#pragma omp parallel for schedule(static)
+        for (int64_t i = 0; i < n; ++i) {
+            if (!gets_forces(i)) continue;
+            const int64_t end = rows.row_start[i + 1];
+            int64_t k = end;  // the first entry with a partner above i
+            while (k > rows.row_start[i] && partner[k - 1] > i) --k;
+            for (; k < end; ++k) {
+                const int64_t j = partner[k];
+                const int32_t at = slot[k];
+                Vec3* hist = kF ? &rows.history[k] : nullptr;
+                if (!p.active[j]) {  // the partner is gone: the contact is open
+                    if constexpr (kF) *hist = Vec3{};
+                    pairs[at] = PairContribution{};
+                    continue;
+                }
+                pairs[at] = pair_contribution<FS>(fp, view, i, j, hist);  // zeros when open
+                if constexpr (kF)  // the partner's copy of the history, where its row is used
+                    if (mirror[k] >= 0 && gets_forces(j)) rows.history[mirror[k]] = *hist;
+            }
+        }
+    }
+    // each particle's sum, in partner order
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < n; ++i) {
-        if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
-        const RowView row{rows.partner.data(), FS::kFriction ? rows.history.data() : nullptr,
-                          rows.row_start[i], 1,
-                          static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
-        const WallHistoryView wall{FS::kFriction ? &p.wall_history[i * kWallSlots] : nullptr, 1};
-        const ForceTorque ft = particle_forces<FS>(fp, prm.funnel, baffle_closed, view, i, row, wall);
-        p.force[i] = ft.force;
-        if constexpr (FS::kFriction) p.torque[i] = ft.torque;
+        if (!gets_forces(i)) continue;
+        ForceTorque out = weight<FS>(fp, view, i);
+        for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k) {
+            const int64_t j = partner[k];
+            const bool i_is_a = i < j;
+            if (halved && slot[k] >= 0 && (i_is_a || gets_forces(j))) {
+                const PairContribution& c = pairs[slot[k]];  // open: zeros, added as they are
+                accumulate<kF, S>(out, i_is_a ? c.force_on_a : -c.force_on_a,
+                                  i_is_a ? c.torque_on_a : c.torque_on_b);
+                continue;
+            }
+            Vec3* hist = kF ? &rows.history[k] : nullptr;
+            if (!p.active[j]) {
+                if constexpr (kF) *hist = Vec3{};
+                continue;
+            }
+            add<kF, S>(out, pair_contribution<FS>(fp, view, i_is_a ? i : j, i_is_a ? j : i, hist).on(i_is_a));
+        }
+        const WallHistoryView wall{kF ? &p.wall_history[i * kWallSlots] : nullptr, 1};
+        for (int s = 0; s < kWallTerms; ++s)
+            add<kF, S>(out, wall_term<FS>(fp, prm.funnel, baffle_closed, view, i, wall, s));
+        p.force[i] = out.force;
+        if constexpr (kF) p.torque[i] = out.torque;
     }
 }
 

@@ -44,7 +44,7 @@ struct ContactForce {
 /// are absent (xi is not touched and may be null). Everything is computed in T; the stored
 /// history xi is double and holds T values (precision modes, docs/architecture.md).
 template <bool kFriction, class T = Real>
-HOPPER_HD inline ContactForce<T> hertz_mindlin(const PairMaterial& m, Scalar<T> r_star,
+HOPPER_HD HOPPER_FORCE_INLINE ContactForce<T> hertz_mindlin(const PairMaterial& m, Scalar<T> r_star,
                                                Scalar<T> m_star, Vec3T<T> n, Scalar<T> dn,
                                                Vec3T<T> vr, Vec3T<T> arm_omega, Vec3* xi,
                                                Scalar<T> dt) {

@@ -76,13 +76,20 @@ struct SingleLane {
     HOPPER_HD Contribution from(const Contribution& mine, int) const { return mine; }
 };
 
-/// Adds a contribution to the sum in scalar S (the precision mode's state scalar; both are
-/// stored in double and hold S values).
+/// Adds a force and torque to the sum in scalar S (the precision mode's state scalar; both are
+/// stored in double and hold S values). Adding zeros leaves the sum's bits as they are: a sum
+/// starts at the weight and +0 and never holds -0 (x + y rounds to +0 when it is zero, unless
+/// both are -0), so a loop may add an open contact's zeros instead of branching on it.
+template <bool kFriction, class S = Real>
+HOPPER_HD inline void accumulate(ForceTorque& out, const Vec3& force, const Vec3& torque) {
+    out.force = vec_cast<Real>(vec_cast<S>(out.force) + vec_cast<S>(force));
+    if constexpr (kFriction) out.torque = vec_cast<Real>(vec_cast<S>(out.torque) + vec_cast<S>(torque));
+}
+
+/// Adds a contribution to the sum (nothing unless it touches).
 template <bool kFriction, class S = Real>
 HOPPER_HD inline void add(ForceTorque& out, const Contribution& c) {
-    if (!c.touching) return;
-    out.force = vec_cast<Real>(vec_cast<S>(out.force) + vec_cast<S>(c.force));
-    if constexpr (kFriction) out.torque = vec_cast<Real>(vec_cast<S>(out.torque) + vec_cast<S>(c.torque));
+    if (c.touching) accumulate<kFriction, S>(out, c.force, c.torque);
 }
 
 /// One particle-wall contact. Walls are spheres of infinite radius and mass (docs/model.md §5):
@@ -90,7 +97,7 @@ HOPPER_HD inline void add(ForceTorque& out, const Contribution& c) {
 /// zeroed when the contact is open. The geometry is in S, the contact force in F (the
 /// precision mode's state and force scalars).
 template <bool kFriction, class S = Real, class F = S>
-HOPPER_HD inline Contribution wall_contribution(const PairMaterial& mat, const WallContactT<S>& c,
+HOPPER_HD HOPPER_FORCE_INLINE Contribution wall_contribution(const PairMaterial& mat, const WallContactT<S>& c,
                                                 Scalar<S> radius, Scalar<S> mass, Vec3T<S> velocity,
                                                 Vec3T<S> omega, Vec3* history, Real dt) {
     Contribution out;
@@ -110,27 +117,32 @@ HOPPER_HD inline Contribution wall_contribution(const PairMaterial& mat, const W
     return out;
 }
 
-/// Entry e of particle i's row: the pair in canonical orientation (lower id = body a), so the
-/// two rows that hold a pair compute bit-identical forces and histories (docs/architecture.md
-/// "Deterministic"); the force and torque returned are those on i. The history of an open
-/// contact (partner gone or separated) is reset. The overlap and the pair's geometry are in
-/// FS::StateReal, the contact force in FS::ForceReal (docs/architecture.md "Precision modes").
+/// One pair's contact in canonical orientation (lower id = body a): the force on a, the
+/// torques on a and on b, and whether they touch. Computed once, it serves both rows of the
+/// pair (the CPU's half-list loop); a row computing it for itself keeps its own body's share.
+struct PairContribution {
+    Vec3 force_on_a{};
+    Vec3 torque_on_a{};
+    Vec3 torque_on_b{};
+    bool touching = false;
+
+    /// Body i's share: a's, or b's (the opposite force; x - y and x + (-y) round alike).
+    HOPPER_HD Contribution on(bool i_is_a) const {
+        return {i_is_a ? force_on_a : -force_on_a, i_is_a ? torque_on_a : torque_on_b, touching};
+    }
+};
+
+/// The contact of entry k of a row (the pair of particles a < b by id, both active) with its
+/// tangential history `hist` (null without friction). The history of a separated pair is
+/// reset. The overlap and the pair's geometry are in FS::StateReal, the contact force in
+/// FS::ForceReal (docs/architecture.md "Precision modes").
 template <class FS>
-HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const ParticleView& p,
-                                               int64_t i, const RowView& row, int32_t e) {
+HOPPER_HD HOPPER_FORCE_INLINE PairContribution pair_contribution(const ForceParams& prm, const ParticleView& p,
+                                                    int64_t a, int64_t b, Vec3* hist) {
     constexpr bool kF = FS::kFriction;
     using S = typename FS::StateReal;
     using F = typename FS::ForceReal;
-    const int64_t k = row.begin + e * row.stride;
-    const int64_t j = row.partner[k];
-    Vec3* hist = kF ? &row.history[k] : nullptr;
-    Contribution out;
-    if (!p.active[j]) {
-        if constexpr (kF) *hist = Vec3{};
-        return out;
-    }
-    const bool i_is_a = p.first_of_pair(i, j);
-    const int64_t a = i_is_a ? i : j, b = i_is_a ? j : i;
+    PairContribution out;
     const S ra = S(p.radius[a]), rb = S(p.radius[b]), ma = S(p.mass[a]), mb = S(p.mass[b]);
     const Vec3T<S> d = vec_cast<S>(p.x[a]) - vec_cast<S>(p.x[b]);
     const S sum_r = ra + rb;
@@ -153,11 +165,31 @@ HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const Par
     const ContactForce<F> cf = hertz_mindlin<kF, F>(
         prm.particle_particle, F(r_star), F(m_star), n, F(dn),
         vec_cast<F>(vec_cast<S>(p.v[a]) - vec_cast<S>(p.v[b])), vec_cast<F>(arm_omega), hist, F(prm.dt));
-    const Vec3T<F> f_on_a = cf.normal * n + cf.tangential;
-    out.force = vec_cast<Real>(i_is_a ? f_on_a : -f_on_a);  // x - y and x + (-y) round alike
-    if constexpr (kF) out.torque = vec_cast<Real>(contact_torque<F>(F(i_is_a ? ca : cb), n, cf.tangential));
+    out.force_on_a = vec_cast<Real>(cf.normal * n + cf.tangential);
+    if constexpr (kF) {
+        out.torque_on_a = vec_cast<Real>(contact_torque<F>(F(ca), n, cf.tangential));
+        out.torque_on_b = vec_cast<Real>(contact_torque<F>(F(cb), n, cf.tangential));
+    }
     out.touching = true;
     return out;
+}
+
+/// Entry e of particle i's row, in canonical orientation (pair_contribution), so the two rows
+/// that hold a pair compute bit-identical forces and histories (docs/architecture.md
+/// "Deterministic"); the force and torque returned are those on i. The history of an open
+/// contact (partner gone or separated) is reset.
+template <class FS>
+HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const ParticleView& p,
+                                               int64_t i, const RowView& row, int32_t e) {
+    const int64_t k = row.begin + e * row.stride;
+    const int64_t j = row.partner[k];
+    Vec3* hist = FS::kFriction ? &row.history[k] : nullptr;
+    if (!p.active[j]) {
+        if constexpr (FS::kFriction) *hist = Vec3{};
+        return Contribution{};
+    }
+    const bool i_is_a = p.first_of_pair(i, j);
+    return pair_contribution<FS>(prm, p, i_is_a ? i : j, i_is_a ? j : i, hist).on(i_is_a);
 }
 
 /// The walls a particle may touch, in the order their forces are summed.
@@ -167,7 +199,7 @@ enum WallTerm : int { kTermCylinder, kTermBottom, kTermBaffle, kWallTerms };
 /// orifice side the rim edge; on a flat bottom with the baffle closed the whole plane: one
 /// surface, one history slot); the closed baffle's own contact on a cone (walls.hpp).
 template <class FS>
-HOPPER_HD inline Contribution wall_term(const ForceParams& prm, const FunnelGeometry& g,
+HOPPER_HD HOPPER_FORCE_INLINE Contribution wall_term(const ForceParams& prm, const FunnelGeometry& g,
                                         bool baffle_closed, const ParticleView& p, int64_t i,
                                         const WallHistoryView& wall, int s) {
     constexpr bool kF = FS::kFriction;
@@ -226,6 +258,13 @@ HOPPER_HD inline Real max_overlap_ratio(const FunnelGeometry& g, bool baffle_clo
     return Real(worst);
 }
 
+/// The weight of particle i: where every particle's force sum starts.
+template <class FS>
+HOPPER_HD inline ForceTorque weight(const ForceParams& prm, const ParticleView& p, int64_t i) {
+    using S = typename FS::StateReal;
+    return {vec_cast<Real>(S(p.mass[i]) * vec_cast<S>(prm.gravity)), Vec3{}};
+}
+
 /// Total force and torque on active particle i: gravity, then its contacts in partner-id
 /// order, then the wall terms in WallTerm order. Histories of open contacts are reset here.
 /// The lanes share the evaluations (lane l takes entries l, l + G, ...) but the sum is taken
@@ -240,7 +279,7 @@ HOPPER_HD inline ForceTorque particle_forces(const ForceParams& prm, const Funne
     constexpr bool kF = FS::kFriction;
     using S = typename FS::StateReal;
     const int G = lanes.size(), lane = lanes.rank();
-    ForceTorque out{vec_cast<Real>(S(p.mass[i]) * vec_cast<S>(prm.gravity)), Vec3{}};
+    ForceTorque out = weight<FS>(prm, p, i);
     for (int32_t e0 = 0; e0 < row.count; e0 += G) {
         const int32_t e = e0 + lane;
         const Contribution mine = e < row.count ? row_contribution<FS>(prm, p, i, row, e) : Contribution{};

@@ -62,10 +62,14 @@ HOPPER_HD inline Vec3T<T> radial_unit(Vec3T<T> p, Scalar<T> rho) {
 /// Inner side of the cylinder wall, for centres at or above the cone junction (below it the
 /// cone face covers the concave corner).
 template <class T = Real>
-HOPPER_HD inline WallContactT<T> cylinder_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
+HOPPER_HD HOPPER_FORCE_INLINE WallContactT<T> cylinder_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius) {
     WallContactT<T> c;
     if (p.z < static_cast<T>(g.cone_top_z)) return c;
-    const T rho = hd::sqrt(p.x * p.x + p.y * p.y);
+    // clearly inside (by more than rounding): no contact, and no square root for most particles
+    const T inner = static_cast<T>(g.cylinder_radius) - radius;
+    const T rho2 = p.x * p.x + p.y * p.y;
+    if (inner > 0 && rho2 < inner * inner * T(0.999999)) return c;
+    const T rho = hd::sqrt(rho2);
     c.distance = static_cast<T>(g.cylinder_radius) - rho;
     if (c.distance >= radius || rho == 0) return c;
     c.touching = c.distance > 0;
@@ -153,7 +157,7 @@ HOPPER_HD inline WallContactT<T> baffle_disc_contact(const FunnelGeometry& g, Ve
 /// floor and, off the face on the orifice side, the rim edge. While the baffle is closed the
 /// rim is covered, and on a flat bottom the floor plane runs on over the baffle.
 template <bool kCone, class T = Real>
-HOPPER_HD inline WallContactT<T> bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius,
+HOPPER_HD HOPPER_FORCE_INLINE WallContactT<T> bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius,
                                                 bool baffle_closed) {
     const WallContactT<T> face = kCone ? cone_contact(g, p, radius) : flat_bottom_contact(g, p, radius, baffle_closed);
     if (face.touching || baffle_closed) return face;

@@ -35,9 +35,25 @@ struct ContactRows {
     std::vector<int32_t> partner;       ///< partner index in the store
     std::vector<int64_t> partner_id;    ///< partner id (the history key across rebuilds)
     std::vector<Vec3> history;          ///< tangential displacement xi [m], only with friction
+    /// Derived, not state (filled by build_contact_rows; rows assembled elsewhere leave them
+    /// empty, and every row then computes its own entries): the half list the CPU's force loop
+    /// computes each pair once with (cpu/force_loops.hpp). mirror[k]: the pair's entry in the
+    /// partner's row (-1: none); pair_slot[k]: the pair's slot in the list of pairs, numbered
+    /// in row order of their body a (the lower index), or -1 where the partner has no mirror.
+    std::vector<int64_t> mirror;
+    std::vector<int32_t> pair_slot;
+    int64_t pairs = 0;  ///< slots in use
 
     std::size_t rows() const { return row_start.size() - 1; }
-    void clear() { row_start.assign(1, 0); partner.clear(); partner_id.clear(); history.clear(); }
+    void clear() {
+        row_start.assign(1, 0);
+        partner.clear();
+        partner_id.clear();
+        history.clear();
+        mirror.clear();
+        pair_slot.clear();
+        pairs = 0;
+    }
 };
 
 }  // namespace hopper

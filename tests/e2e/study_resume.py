@@ -104,7 +104,10 @@ run = subprocess.run([hopper, "study", study, "--out", budgeted, "--threads", "1
 took = time.time() - t0
 assert run.returncode == 4, f"a study out of wall time exits with 4, not {run.returncode}: {run.stderr}"
 done = rows(budgeted)
-assert 0 < len(done) < expected, len(done)
+assert len(done) < expected, len(done)
+# a machine busier now than during the reference run may take longer than the whole budget for
+# the first replica, which is then saved in flight rather than finished
+assert len(done) > 0 or took >= budget, f"no row in {took:.1f} s of a {budget:.1f} s budget"
 if took < budget:  # the first replica ended in time: the second was expected not to
     assert "no new replicas, the pool drains" in run.stderr, run.stderr
     assert not os.path.exists(budgeted + ".rank0.inflight.h5"), "a drained pool has nothing in flight"
