@@ -1,0 +1,135 @@
+// The CPU's half-list force loop (cpu/force_loops.hpp, compute_forces) against the per-row sum
+// both backends define (physics/particle_forces.hpp, particle_forces): every pair computed once
+// and read by both of its rows must give the same bits as each row computing it for itself,
+// forces, torques and every stored history, with glued and removed particles, ghosts and rows
+// without a half list.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "cpu/contact_rows_builder.hpp"
+#include "cpu/force_loops.hpp"
+#include "model/features.hpp"
+#include "model/sim_params.hpp"
+#include "test_support.hpp"
+
+using namespace hopper;
+
+namespace {
+
+using Friction = FeatureSet<true, false, Precision::Double>;
+
+bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof(Vec3)) == 0; }
+
+/// A jittered, slightly overlapping lattice of study spheres (radii within 3 %) on the floor of a 10 d funnel,
+/// moving and spinning at random, with random tangential histories (the same in both rows of a
+/// pair, as the backends keep them); particle 7 is glued, particle 23 removed but still listed.
+struct Pack {
+    SimParams prm;
+    SimState state;
+};
+
+Pack random_pack() {
+    const SceneDesc s = test::scene(test::study_particles_yaml(0.8) +
+                                    "  count: 400\nfunnel:\n  diameter: 10 d\n  orifice_diameter: 3 d\n");
+    Pack out{make_sim_params(s), {}};
+    const Real d = s.diameter, r = d / 2, m = s.particle_mass();
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<Real> u(-1, 1);
+    ParticleStore& p = out.state.particles;
+    int64_t id = 0;
+    for (int z = 0; z < 4; ++z)
+        for (int y = -4; y <= 4; ++y)
+            for (int x = -4; x <= 4; ++x) {
+                const Vec3 c{x * 0.97 * d + 0.02 * d * u(rng), y * 0.97 * d + 0.02 * d * u(rng),
+                             r * 0.999 + z * 0.97 * d + 0.02 * d * u(rng)};
+                if (c.x * c.x + c.y * c.y > (4.6 * d) * (4.6 * d)) continue;
+                const Real ri = r * (1 + 0.03 * u(rng));  // polydisperse: a's and b's lever arms differ
+                p.append(id++, c, {0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng)},
+                         {20 * u(rng), 20 * u(rng), 20 * u(rng)}, ri, m * std::pow(ri / r, 3), out.prm.gravity);
+            }
+    for (auto& h : p.wall_history) h = {1e-8 * u(rng), 1e-8 * u(rng), 0};
+    p.active[7] = kFixedParticle;
+    p.active[23] = 0;
+    out.prm.max_radius = 1.03 * r;
+    ContactRows& rows = out.state.rows;
+    build_contact_rows(p, out.prm.skin, out.prm.max_radius, ContactRows{}, {}, true, rows);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k)
+            if (rows.partner[k] > static_cast<int32_t>(i)) {
+                rows.history[k] = {1e-8 * u(rng), 1e-8 * u(rng), 1e-8 * u(rng)};
+                rows.history[rows.mirror[k]] = rows.history[k];
+            }
+    return out;
+}
+
+/// Each moving (owned) particle's sum by particle_forces over its own row, in place.
+void per_row_forces(const SimParams& prm, ParticleStore& p, ContactRows& rows, const uint8_t* owned) {
+    const ParticleView view{p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(),
+                            p.mass.data(), p.active.data(), p.id.data()};
+    const ForceParams fp = force_params(prm);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
+        const RowView row{rows.partner.data(), rows.history.data(), rows.row_start[i], 1,
+                          static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
+        const ForceTorque ft = particle_forces<Friction>(fp, prm.funnel, true, view, i, row,
+                                                         WallHistoryView{&p.wall_history[i * kWallSlots], 1});
+        p.force[i] = ft.force;
+        p.torque[i] = ft.torque;
+    }
+}
+
+/// Forces, torques and every history (particle rows and walls) bit for bit.
+void expect_same_bits(const SimState& a, const SimState& b) {
+    int touching = 0;
+    for (std::size_t i = 0; i < a.particles.size(); ++i) {
+        EXPECT_TRUE(same_bits(a.particles.force[i], b.particles.force[i])) << "force on " << i;
+        EXPECT_TRUE(same_bits(a.particles.torque[i], b.particles.torque[i])) << "torque on " << i;
+    }
+    for (std::size_t k = 0; k < a.rows.history.size(); ++k) {
+        EXPECT_TRUE(same_bits(a.rows.history[k], b.rows.history[k])) << "history of entry " << k;
+        touching += norm2(a.rows.history[k]) > 0;
+    }
+    for (std::size_t k = 0; k < a.particles.wall_history.size(); ++k)
+        EXPECT_TRUE(same_bits(a.particles.wall_history[k], b.particles.wall_history[k])) << "wall slot " << k;
+    EXPECT_GT(touching, 1000) << "the pack should have many contacts with history";
+}
+
+}  // namespace
+
+TEST(HalfList, EveryPairOnceGivesTheBitsOfEveryRowForItself) {
+    const Pack pack = random_pack();
+    ASSERT_EQ(pack.state.rows.mirror.size(), pack.state.rows.partner.size());
+    ASSERT_GT(pack.state.rows.pairs, 2 * static_cast<int64_t>(pack.state.particles.size()));
+    SimState half = pack.state, reference = pack.state;
+    PairScratch scratch;
+    omp_set_num_threads(2);
+    for (int step = 0; step < 3; ++step) {  // histories carried from step to step alike
+        compute_forces<Friction>(pack.prm, true, half.particles, half.rows, scratch);
+        per_row_forces(pack.prm, reference.particles, reference.rows, nullptr);
+    }
+    omp_set_num_threads(1);
+    expect_same_bits(half, reference);
+    // the glued particle gets no force; its partners feel it as a body of infinite mass
+    EXPECT_TRUE(same_bits(half.particles.force[7], pack.state.particles.force[7]));
+}
+
+TEST(HalfList, GhostsAndRowsWithoutAHalfListAgreeToo) {
+    const Pack pack = random_pack();
+    // the particles of the upper layers are ghosts: only the owned get forces, and a pair with
+    // a ghost as body a is computed by the owned row
+    std::vector<uint8_t> owned(pack.state.particles.size());
+    for (std::size_t i = 0; i < owned.size(); ++i) owned[i] = pack.state.particles.position[i].z < 1.5e-3;
+    SimState half = pack.state, reference = pack.state, unlinked = pack.state;
+    unlinked.rows.mirror.clear();
+    unlinked.rows.pair_slot.clear();
+    PairScratch scratch, scratch_unlinked;
+    compute_forces<Friction>(pack.prm, true, half.particles, half.rows, scratch, owned.data());
+    compute_forces<Friction>(pack.prm, true, unlinked.particles, unlinked.rows, scratch_unlinked, owned.data());
+    per_row_forces(pack.prm, reference.particles, reference.rows, owned.data());
+    expect_same_bits(half, reference);
+    expect_same_bits(unlinked, reference);
+}
