@@ -80,9 +80,11 @@ find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 # No contraction of a*b+c into FMA on the host either: the CPU and GPU round alike.
+# -fno-math-errno: sqrt is the bare instruction, with no errno branch (the same values).
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
                     $<$<COMPILE_LANGUAGE:CXX>:-Wno-unused-parameter>
-                    $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
+                    $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>
+                    $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
 
 add_library(hopper_core STATIC
   src/scene/yaml_reader.cpp

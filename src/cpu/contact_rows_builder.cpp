@@ -161,7 +161,7 @@ void build_contact_rows(const ParticleStore& p, Real skin, Real max_radius,
                 rows.history[e] = old_rows.history[a];
         }
     }
-    link_pairs(rows);
+    if (with_history) link_pairs(rows);  // the frictionless loop computes each row for itself
 }
 
 }  // namespace hopper

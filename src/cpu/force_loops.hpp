@@ -38,7 +38,8 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
     const ParticleView view{p.position.data(), p.velocity.data(), kF ? p.omega.data() : nullptr,
                             p.radius.data(), p.mass.data(), p.active.data(), nullptr};
     const ForceParams fp = force_params(prm);
-    const bool halved = rows.pair_slot.size() == rows.partner.size();
+    // without friction a pair costs less than the traffic of sharing it: each row computes its own
+    const bool halved = FS::kFriction && rows.pair_slot.size() == rows.partner.size();
     const int32_t* partner = rows.partner.data();
     const int32_t* slot = halved ? rows.pair_slot.data() : nullptr;
     const int64_t* mirror = halved ? rows.mirror.data() : nullptr;

@@ -9,7 +9,7 @@ namespace hopper {
 /// eq. 17; docs/model.md §4 step 1). Keeps |xi| exact under rigid rotation of the pair
 /// (docs/validation.md V-11), unlike projection alone, which shrinks it by cos(angle) each step.
 template <class T = Real>
-HOPPER_HD inline Vec3T<T> rotate_history_into_plane(Vec3T<T> xi, Vec3T<T> n) {
+HOPPER_HD HOPPER_FORCE_INLINE Vec3T<T> rotate_history_into_plane(Vec3T<T> xi, Vec3T<T> n) {
     const T len2 = norm2(xi);
     if (len2 == 0) return xi;
     const Vec3T<T> projected = xi - dot(xi, n) * n;
@@ -22,7 +22,7 @@ HOPPER_HD inline Vec3T<T> rotate_history_into_plane(Vec3T<T> xi, Vec3T<T> n) {
 /// if |F_t| > cap, scale F_t onto the cone and store in xi only the elastic part,
 /// xi = -(F_t + gamma_t v_t) / k_t, so |F_t| <= mu max(F_n, 0) holds exactly.
 template <class T>
-HOPPER_HD inline void coulomb_cap(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt,
+HOPPER_HD HOPPER_FORCE_INLINE void coulomb_cap(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt,
                                   Scalar<T> gamma_t, Vec3T<T> vt) {
     const T ft2 = norm2(ft);
     if (ft2 <= cap * cap) return;
@@ -40,7 +40,7 @@ HOPPER_HD inline void coulomb_cap(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Sca
 /// may exceed the cap for a moment); beyond it the contact slides: xi is scaled back onto the
 /// cone and F_t = -k_t xi, exactly mu F_n against the accumulated slip, no dashpot.
 template <class T>
-HOPPER_HD inline void coulomb_cap_spring(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt) {
+HOPPER_HD HOPPER_FORCE_INLINE void coulomb_cap_spring(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt) {
     const Vec3T<T> spring = (-kt) * xi;
     const T spring2 = norm2(spring);
     if (spring2 <= cap * cap) return;

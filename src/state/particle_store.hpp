@@ -35,11 +35,12 @@ struct ContactRows {
     std::vector<int32_t> partner;       ///< partner index in the store
     std::vector<int64_t> partner_id;    ///< partner id (the history key across rebuilds)
     std::vector<Vec3> history;          ///< tangential displacement xi [m], only with friction
-    /// Derived, not state (filled by build_contact_rows; rows assembled elsewhere leave them
-    /// empty, and every row then computes its own entries): the half list the CPU's force loop
-    /// computes each pair once with (cpu/force_loops.hpp). mirror[k]: the pair's entry in the
-    /// partner's row (-1: none); pair_slot[k]: the pair's slot in the list of pairs, numbered
-    /// in row order of their body a (the lower index), or -1 where the partner has no mirror.
+    /// Derived, not state: the half list the CPU's friction force loop computes each pair once
+    /// with (cpu/force_loops.hpp), filled by build_contact_rows; rows assembled elsewhere leave
+    /// it empty, and every row then computes its own entries. mirror[k]: the pair's entry in
+    /// the partner's row (-1: none); pair_slot[k]: the pair's slot in the list of pairs,
+    /// numbered in row order of their body a (the lower index), or -1 where the partner has no
+    /// mirror.
     std::vector<int64_t> mirror;
     std::vector<int32_t> pair_slot;
     int64_t pairs = 0;  ///< slots in use
