@@ -17,13 +17,14 @@ struct PairScratch {
     std::vector<PairContribution> pairs;
 };
 
-/// Contact, wall and gravity forces on every moving particle (a glued one needs none). Each
-/// pair is computed once, by its body a (the lower index) into its slot of the half list
+/// Contact, wall and gravity forces on every moving particle (a glued one needs none). With
+/// friction each pair is computed once, by its body a (the lower index) into its slot of the half list
 /// (ContactRows::pair_slot), and its history copied to the partner's row; then each particle
 /// sums gravity, its entries in partner order (each from its pair's slot) and its walls: the
 /// same contributions in the same order as particle_forces, so the same bits
 /// (docs/architecture.md "Deterministic"). An entry whose body a gets no forces here (glued,
-/// removed, a ghost) or has no slot is computed in the second loop by its own row. Each loop
+/// removed, a ghost) or has no slot, and every entry without friction, is computed in the
+/// second loop by its own row. Each loop
 /// iteration writes only its own particle's entries and slots and the mirrors of the pairs it
 /// owns: no atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
 template <class FS>
