@@ -81,14 +81,12 @@ struct CellGrid {
 void link_pairs(ContactRows& rows) {
     const int32_t n = static_cast<int32_t>(rows.rows());
     const int64_t total = rows.row_start[n];
+    rows.mirror.clear();
+    rows.pair_slot.clear();
+    rows.pairs = 0;
+    if (total > std::numeric_limits<int32_t>::max()) return;  // too many for 32-bit slots: no half list
     rows.mirror.assign(total, -1);
     rows.pair_slot.assign(total, -1);
-    if (total > std::numeric_limits<int32_t>::max()) {  // too many for 32-bit slots: no half list
-        rows.mirror.clear();
-        rows.pair_slot.clear();
-        rows.pairs = 0;
-        return;
-    }
     std::vector<int64_t> first_slot(n + 1, 0);
 #pragma omp parallel for schedule(static)
     for (int32_t i = 0; i < n; ++i) {

@@ -89,6 +89,8 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
                                   i_is_a ? c.torque_on_a : c.torque_on_b);
                 continue;
             }
+            // row_contribution's work on this row, written out: called through a RowView the
+            // frictionless loop, which takes this path for every entry, ran 7 % slower
             Vec3* hist = kF ? &rows.history[k] : nullptr;
             if (!p.active[j]) {
                 if constexpr (kF) *hist = Vec3{};

@@ -132,8 +132,8 @@ struct PairContribution {
     }
 };
 
-/// The contact of entry k of a row (the pair of particles a < b by id, both active) with its
-/// tangential history `hist` (null without friction). The history of a separated pair is
+/// The contact of the pair of particles a < b (by id, both active) with its tangential history
+/// `hist` (null without friction). The history of a separated pair is
 /// reset. The overlap and the pair's geometry are in FS::StateReal, the contact force in
 /// FS::ForceReal (docs/architecture.md "Precision modes").
 template <class FS>
