@@ -9,19 +9,13 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/fnv1a.hpp"
 #include "io/hdf5_handle.hpp"
 #include "io/results_file.hpp"
 
 namespace hopper {
 
 namespace {
-
-/// FNV-1a, 64 bits: the journal's record checksum and study fingerprint.
-uint64_t fnv1a(const void* data, std::size_t n, uint64_t h = 1469598103934665603ull) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-    return h;
-}
 
 /// A journal record: the row, the study it belongs to and a checksum of both.
 struct JournalRecord {

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/fnv1a.hpp"
 #include "io/pack_file.hpp"
 #include "model/timestep_analysis.hpp"
 #include "physics/timestep.hpp"
@@ -148,9 +150,8 @@ void read_pack_particles(YamlSection& pour, SceneDesc& s) {
     s.pour_file = spec.path;
     // the scene's identity (results files, studies, checkpoints) covers the pack's content
     std::ifstream in(spec.path, std::ios::binary);
-    uint64_t h = 1469598103934665603ull;
-    for (char c; in.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-    s.text += fmt::format("\n# pour.file {} (FNV-1a {:016x})\n", spec.path, h);
+    const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    s.text += fmt::format("\n# pour.file {} (FNV-1a {:016x})\n", spec.path, fnv1a(content.data(), content.size()));
 }
 
 }  // namespace
