@@ -140,7 +140,7 @@ std::vector<PackParticle> read_lammps(const PackFileSpec& s) {
     std::string line;
     int n = 0;
     std::vector<PackParticle> current, chosen;
-    int64_t timestep = -1, chosen_step = -1;
+    int64_t timestep = -1;
     bool found = false;
     while (std::getline(in, line)) {
         ++n;
@@ -168,7 +168,6 @@ std::vector<PackParticle> read_lammps(const PackFileSpec& s) {
             }
             if (s.step < 0 || timestep == s.step) {
                 chosen = current;
-                chosen_step = timestep;
                 found = true;
             }
         }
@@ -177,7 +176,6 @@ std::vector<PackParticle> read_lammps(const PackFileSpec& s) {
         if (s.step >= 0) fail(s.path, 0, "has no snapshot of TIMESTEP " + std::to_string(s.step));
         fail(s.path, 0, "has no 'ITEM: ATOMS' section: not a LAMMPS text dump");
     }
-    (void)chosen_step;
     return chosen;
 }
 

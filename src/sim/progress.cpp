@@ -43,7 +43,6 @@ void ProgressLine::print(const StageState& s, const Observation& obs) {
     if (m_tty) std::fprintf(stderr, "\r\033[K%s", line.c_str());
     else std::fprintf(stderr, "%s\n", line.c_str());
     std::fflush(stderr);
-    m_printed = true;
 }
 
 void ProgressLine::finish() {

@@ -30,7 +30,6 @@ private:
     double m_interval;
     std::chrono::steady_clock::time_point m_start, m_last;
     int64_t m_start_step = -1;
-    bool m_printed = false;
 };
 
 }  // namespace hopper
