@@ -305,6 +305,7 @@ void bench_cpu(const BenchOptions& o, const SceneDesc& base, const SimState& pil
     fmt::print("| variant | threads | stage | particles | contacts/particle | rebuilds/1000 steps "
                "| us/step | particle-steps/s |\n|---|---|---|---|---|---|---|---|\n");
     for (const bool friction : {true, false}) {
+        if (!friction && o.settling_only) break;
         SceneDesc scene = base;
         if (!friction) scene.particle.friction = scene.wall.friction = 0;
         const Features f = derive_features(scene);
