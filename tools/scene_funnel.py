@@ -1,7 +1,7 @@
 """The particles and funnel of a hopper results file, from the attributes hopper writes there
 (particle_diameter, particle_count, funnel_diameter, orifice_diameter, ...: metres), and its
 snapshot of the settled bed and its packing fraction: the shared reading of tools/repose,
-tools/beverloo and tools/trim_run."""
+tools/render, tools/packing, tools/beverloo and tools/trim_run."""
 
 
 def scene_funnel(f):

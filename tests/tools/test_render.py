@@ -22,7 +22,8 @@ n = 60
 x = np.column_stack([rng.uniform(-6.5, -1.0, n) * d, rng.uniform(-0.5, 0.5, n) * d, rng.uniform(0.5, 12, n) * d])
 x = np.vstack([x, [[3 * d, 5 * d, 3 * d]]])  # off the slab (|y| = 5 d), right of the axis
 with h5py.File(path, "w") as f:
-    f.attrs.update(particle_diameter=d, funnel_diameter=15 * d, orifice_diameter=3 * d, cone_angle=0.0)
+    f.attrs.update(particle_diameter=d, particle_count=len(x), funnel_diameter=15 * d, orifice_diameter=3 * d,
+                   cone_angle=0.0)  # as hopper writes them
     f["results"] = np.array([(0.1, 0.1, 0.5, 1)], dtype=[("pour_time", "f8"), ("settle_time", "f8"),
                                                           ("discharge_time", "f8"), ("end_reason", "i4")])
     g = f.create_group("snapshots/000000100000")
