@@ -86,7 +86,9 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-
                     $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>
                     $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
 
-add_library(hopper_core STATIC
+# The core library's sources and settings, once: hopper_core below, and a test build of them
+# with an extra particle field (tests/CMakeLists.txt, field_table_tests).
+set(HOPPER_CORE_SOURCES
   src/scene/yaml_reader.cpp
   src/scene/scene_loader.cpp
   src/scene/funnel_shape.cpp
@@ -109,6 +111,8 @@ add_library(hopper_core STATIC
   src/io/study_file.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp
+  src/sim/pool_key.cpp
+  src/sim/run_limits.cpp
   src/sim/shared_packs.cpp
   src/sim/closed_energy_watchdog.cpp
   src/sim/progress.cpp
@@ -122,33 +126,42 @@ add_library(hopper_core STATIC
   mpi/ownership_map.cpp
   mpi/halo_plan.cpp
 )
-target_include_directories(hopper_core PUBLIC src ${PROJECT_SOURCE_DIR})
-if(HOPPER_WITH_MPI)
-  target_sources(hopper_core PRIVATE mpi/mpi_comm.cpp)
-  target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_MPI)
-  target_link_libraries(hopper_core PUBLIC MPI::MPI_CXX)
-endif()
-if(HOPPER_WITH_METIS)
-  target_include_directories(hopper_core SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
-  target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_METIS)
-  target_link_libraries(hopper_core PUBLIC ${METIS_LIBRARY})
-endif()
-target_compile_definitions(hopper_core PUBLIC HOPPER_VERSION="${PROJECT_VERSION}")
-target_include_directories(hopper_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(hopper_core PUBLIC OpenMP::OpenMP_CXX yaml-cpp fmt::fmt CLI11::CLI11
-                                         ${HDF5_C_LIBRARIES})
+list(TRANSFORM HOPPER_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+function(hopper_core_library name)
+  add_library(${name} STATIC ${HOPPER_CORE_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+  if(HOPPER_WITH_MPI)
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/mpi/mpi_comm.cpp)
+    target_compile_definitions(${name} PUBLIC HOPPER_WITH_MPI)
+    target_link_libraries(${name} PUBLIC MPI::MPI_CXX)
+  endif()
+  if(HOPPER_WITH_METIS)
+    target_include_directories(${name} SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
+    target_compile_definitions(${name} PUBLIC HOPPER_WITH_METIS)
+    target_link_libraries(${name} PUBLIC ${METIS_LIBRARY})
+  endif()
+  target_compile_definitions(${name} PUBLIC HOPPER_VERSION="${PROJECT_VERSION}")
+  target_include_directories(${name} SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(${name} PUBLIC OpenMP::OpenMP_CXX yaml-cpp fmt::fmt CLI11::CLI11
+                                       ${HDF5_C_LIBRARIES})
+endfunction()
+hopper_core_library(hopper_core)
 if(HOPPER_WITH_CUDA)
   # The CUDA backend: its own object library, linked into hopper_core.
   add_library(hopper_cuda OBJECT cuda/device_engine_double.cu cuda/device_engine_mixed.cu
                                  cuda/device_engine_float.cu cuda/cuda_backend.cu
                                  cuda/cuda_replica_pool.cu cuda/decomposed_cuda_backend.cu)
-  target_include_directories(hopper_cuda PRIVATE src ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(hopper_cuda PRIVATE HOPPER_WITH_CUDA)
-  set_target_properties(hopper_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
-  if(NOT HOPPER_CUDA_FMAD)
-    target_compile_options(hopper_cuda PRIVATE --fmad=false)
-  endif()
-  target_compile_definitions(hopper_cuda PRIVATE HOPPER_FORCES_MIN_BLOCKS=${HOPPER_CUDA_FORCES_MIN_BLOCKS})
+  # the settings of every target that compiles the engine (also the field-table GPU test)
+  function(hopper_cuda_settings name)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE HOPPER_WITH_CUDA
+                               HOPPER_FORCES_MIN_BLOCKS=${HOPPER_CUDA_FORCES_MIN_BLOCKS})
+    set_target_properties(${name} PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
+    if(NOT HOPPER_CUDA_FMAD)
+      target_compile_options(${name} PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
+    endif()
+  endfunction()
+  hopper_cuda_settings(hopper_cuda)
   target_sources(hopper_core PRIVATE $<TARGET_OBJECTS:hopper_cuda>)
   target_compile_definitions(hopper_core PUBLIC HOPPER_WITH_CUDA)
   target_link_libraries(hopper_core PUBLIC CUDA::cudart)

@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <string>
 
@@ -9,6 +8,8 @@
 #include "cuda/device_engine.hpp"
 #include "sim/backend_factory.hpp"
 #include "sim/closed_energy_watchdog.hpp"
+#include "sim/pool_key.hpp"
+#include "sim/run_limits.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_run.hpp"
 #include "sim/shared_packs.hpp"
@@ -28,7 +29,7 @@ class CudaReplicaPool final : public ReplicaPool {
 public:
     CudaReplicaPool(const SceneDesc& base, int slots)
         : m_base(base), m_features(derive_features(base)), m_params(make_sim_params(base)),
-          m_engine(m_params, slots, base.check_every) {}
+          m_key(pool_key(base)), m_engine(m_params, slots, base.check_every) {}
 
     std::string name() const override { return "cuda"; }
     int slots() const override { return m_engine.slots(); }
@@ -167,20 +168,12 @@ private:
 
     /// The funnel and stage rules of `scene` for slot s (a scene the pool can hold).
     void configure(int s, const SceneDesc& scene) {
+        if (pool_key(scene) != m_key)
+            throw RunError(scene.path + ": a GPU replica pool holds scenes of one pool key "
+                           "(sim/pool_key.hpp: features, particles, materials, time step, grid "
+                           "extent, pour), and this one's is not the base scene's (" +
+                           m_base.path + ")");
         const SimParams p = make_sim_params(scene);
-        const bool same = derive_features(scene).describe() == m_features.describe() &&
-                          p.dt == m_params.dt && p.capacity == m_params.capacity &&
-                          p.max_radius == m_params.max_radius && p.skin == m_params.skin &&
-                          p.funnel.cylinder_radius <= m_params.funnel.cylinder_radius &&
-                          p.grid_top <= m_params.grid_top && p.grid_bottom >= m_params.grid_bottom &&
-                          std::memcmp(&p.particle_particle, &m_params.particle_particle,
-                                      sizeof(PairMaterial)) == 0 &&
-                          std::memcmp(&p.particle_wall, &m_params.particle_wall,
-                                      sizeof(PairMaterial)) == 0;
-        if (!same)
-            throw RunError(scene.path + ": a GPU replica pool holds scenes that share the base "
-                           "scene's features, time step, particles, materials and funnel size or "
-                           "less (base " + m_base.path + ")");
         cuda::SlotConfig c;
         c.funnel = p.funnel;
         c.exit_z = p.exit_z;
@@ -241,18 +234,10 @@ private:
         const Observation& o = st.last;
         const std::string where = "replica " + std::to_string(job.replica) + " of " + job.scene->path +
                                   " went unstable by step " + std::to_string(st.stage.counters.step);
-        if (o.max_overlap > kMaxOverlapRatio)
-            throw UnstableRun(where + ": a contact overlaps by " + std::to_string(o.max_overlap) +
-                              " of a radius (limit " + std::to_string(kMaxOverlapRatio) +
-                              "); the material is too soft for its load or time_step too large "
-                              "(see hopper info)");
-        if (o.nonfinite != 0 || o.escaped != 0 || o.max_speed > m_params.speed_limit)
-            throw UnstableRun(
-                where + " (" + stage_name(st.stage.stage) + " stage): " + std::to_string(o.nonfinite) +
-                " particle(s) with NaN or infinite values, " + std::to_string(o.escaped) +
-                " outside the funnel wall, fastest " + std::to_string(o.max_speed) +
-                " m/s against the limit " + std::to_string(m_params.speed_limit) +
-                " m/s; reduce time_step (see hopper info)");
+        const Breach breach = breached_limit(o, m_params.speed_limit);
+        if (breach != Breach::kNone)
+            throw UnstableRun(where + " (" + stage_name(st.stage.stage) + " stage): " +
+                              breach_message(breach, o, m_params.speed_limit));
         const std::string grew = energy.look(st.stage, o.kinetic_energy, o.potential_energy, o.active);
         if (!grew.empty())
             throw UnstableRun(where + " (settle stage): " + grew + "; reduce time_step (see hopper info)");
@@ -262,6 +247,7 @@ private:
     int64_t m_pours = 0;
     Features m_features;
     SimParams m_params;
+    std::string m_key;  ///< pool_key of the base scene
     cuda::DeviceEngine<FS> m_engine;
 };
 

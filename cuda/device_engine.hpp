@@ -14,6 +14,7 @@
 #include "sim/backend.hpp"
 #include "sim/local_state.hpp"
 #include "sim/pour.hpp"
+#include "state/particle_fields.hpp"
 #include "state/particle_store.hpp"
 
 namespace hopper::cuda {
@@ -114,7 +115,10 @@ private:
     /// Slot `slot`'s id array back to id order (particles are uploaded by id).
     void reset_ids(int slot);
     template <class T>
-    void reorder(T* field, T* scratch);
+    void reorder(T* field);
+    /// The slot's particle fields in id order (planes of capacity values), and back.
+    ParticleFields<HostArray> download_fields(int slot);
+    void upload_fields(int slot, const ParticleFields<HostArray>& host);
     void abandon_capture(const std::exception& e);
     void capture_rebuild();
     cudaGraphExec_t chunk_graph(int64_t steps, bool checks);
@@ -137,18 +141,17 @@ private:
     unsigned long long m_exits_seen = 0;  ///< Control::exits_total at the last first_half_step
     cudaStream_t m_stream = nullptr;
 
-    DeviceBuffer<Vec3> m_x, m_v, m_w, m_f, m_t, m_ref, m_wall;
-    DeviceBuffer<Real> m_radius, m_mass;
-    DeviceBuffer<uint8_t> m_state, m_exited;
+    /// Every field of the list (state/particle_fields.hpp), `width` planes of m_total values;
+    /// those of FieldUse::kRotation only with friction. `active` holds a ParticleState.
+    ParticleFields<DeviceBuffer> m_p;
+    DeviceBuffer<Vec3> m_ref;  ///< positions at the last rebuild
     DeviceBuffer<int32_t> m_partner[2], m_count[2];
     DeviceBuffer<Vec3> m_history[2];
     DeviceBuffer<uint32_t> m_key, m_key_sorted;
     DeviceBuffer<int32_t> m_idx, m_idx_sorted, m_cell_start, m_cell_end;
     DeviceBuffer<int64_t> m_id, m_id_old;  ///< slot-local id at each position
     std::vector<int64_t> m_id_order;       ///< 0 .. capacity-1 on the host (for reset_ids)
-    DeviceBuffer<Vec3> m_scratch_vec;      ///< for moving fields into cell order
-    DeviceBuffer<Real> m_scratch_real;
-    DeviceBuffer<uint8_t> m_scratch_byte;
+    DeviceBuffer<unsigned char> m_scratch;  ///< for moving one field plane into cell order
     DeviceBuffer<unsigned char> m_sort_temp;
     std::size_t m_sort_temp_bytes = 0;
     int m_key_bits = 32;

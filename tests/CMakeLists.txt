@@ -74,6 +74,36 @@ hopper_test(e2e_tests LABEL e2e SOURCES
   e2e/test_hopper_run.cpp
   e2e/test_cli.cpp)
 
+# The field table: the core library built again with one more particle field
+# (field_table/tagged_field.hpp, included ahead of every file) and tests that follow that
+# field through every path a particle takes; on 2 ranks when MPI is there, on the GPU as a
+# GPU test.
+hopper_core_library(hopper_core_tagged)
+target_compile_options(hopper_core_tagged PUBLIC
+  "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/field_table/tagged_field.hpp")
+add_library(hopper_tagged_test_support INTERFACE)
+target_include_directories(hopper_tagged_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hopper_tagged_test_support INTERFACE hopper_core_tagged GTest::gtest
+                      GTest::gtest_main)
+add_executable(field_table_tests field_table/test_field_table.cpp)
+target_link_libraries(field_table_tests PRIVATE hopper_tagged_test_support)
+gtest_discover_tests(field_table_tests PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1
+                     DISCOVERY_TIMEOUT 60)
+if(HOPPER_WITH_MPI)
+  add_test(NAME field_table_2_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} -n 2 --oversubscribe $<TARGET_FILE:field_table_tests>
+                   --gtest_filter=*Decomposed*)
+  set_tests_properties(field_table_2_ranks PROPERTIES LABELS mpi PROCESSORS 2
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+endif()
+if(HOPPER_GPU_TESTS)
+  add_executable(field_table_gpu_tests field_table/test_field_table_gpu.cpp
+                                       field_table/tagged_engine.cu)
+  hopper_cuda_settings(field_table_gpu_tests)
+  target_link_libraries(field_table_gpu_tests PRIVATE hopper_tagged_test_support CUDA::cudart)
+  gtest_discover_tests(field_table_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+endif()
+
 # Python 3 with numpy, scipy and h5py (ci/install_deps.sh adds matplotlib and PyYAML for the
 # tools) runs the tool tests and the tests that read results files: the first python3 that
 # imports them, Debian's /usr/bin/python3 before the PATH's. Without one those tests are not

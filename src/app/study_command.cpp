@@ -16,6 +16,7 @@
 #include "model/precision_check.hpp"
 #include "sim/backend_factory.hpp"
 #include "study/avalanche_mean.hpp"
+#include "sim/pool_key.hpp"
 #include "study/study.hpp"
 #include "study/wall_time_budget.hpp"
 

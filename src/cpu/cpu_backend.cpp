@@ -47,15 +47,8 @@ private:
         ParticleStore& p = m_state.particles;
         const SimParams& prm = m_params;
         const FirstHalfStep first = kick_drift<FS>(prm, p, m_reference);
-        const int64_t exits = first.exits;
-        const Real max_disp2 = first.max_disp2;
-        ++c.step;
-        if (exits > 0) {
-            c.exits += exits;
-            c.last_exit_step = c.step;
-        }
-        const Real half_skin = prm.skin / 2;
-        if (max_disp2 > half_skin * half_skin) {
+        c.end_step(first.exits);
+        if (needs_rebuild(first.max_disp2, prm.skin)) {
             const ContactRows old_rows = m_state.rows;
             const std::vector<int32_t> old_of_new = p.compact(p.active);
             rebuild(old_rows, old_of_new);

@@ -21,24 +21,12 @@ public:
 
     std::vector<Update> pack(const LocalState& s, int rank) const {
         std::vector<Update> out(s.send[rank].size());
-        for (std::size_t k = 0; k < out.size(); ++k) {
-            const int32_t i = s.send[rank][k];
-            out[k].x = s.p.position[i];
-            out[k].v = s.p.velocity[i];
-            if constexpr (FS::kFriction) out[k].w = s.p.omega[i];
-            out[k].active = s.p.active[i];
-        }
+        for (std::size_t k = 0; k < out.size(); ++k) pack_halo(s.p, s.send[rank][k], 0, out[k]);
         return out;
     }
 
     void unpack(LocalState& s, int rank, const std::vector<Update>& u) {
-        for (std::size_t k = 0; k < u.size(); ++k) {
-            const int32_t i = s.ghost_slots[rank][k];
-            s.p.position[i] = u[k].x;
-            s.p.velocity[i] = u[k].v;
-            if constexpr (FS::kFriction) s.p.omega[i] = u[k].w;
-            s.p.active[i] = u[k].active;
-        }
+        for (std::size_t k = 0; k < u.size(); ++k) unpack_halo(u[k], s.p, s.ghost_slots[rank][k], 0);
     }
 
     void second_half(LocalState& s, bool baffle_closed) {
@@ -57,15 +45,7 @@ public:
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (!s.owned[i] || !p.active[i]) continue;
             index_of[i] = static_cast<int32_t>(out.size());
-            out.append(p.id[i], p.position[i], p.velocity[i], FS::kFriction ? p.omega[i] : Vec3{},
-                       p.radius[i], p.mass[i], Vec3{});
-            out.force.back() = p.force[i];
-            out.exited.back() = p.exited[i];
-            if constexpr (FS::kFriction) {
-                out.torque.back() = p.torque[i];
-                for (int w = 0; w < kWallSlots; ++w)
-                    out.wall_history[(out.size() - 1) * kWallSlots + w] = p.wall_history[i * kWallSlots + w];
-            }
+            out.append_from(p, i);
         }
         ContactRows& rows = state.rows;
         for (std::size_t i = 0; i < p.size(); ++i) {

@@ -5,6 +5,7 @@
 #include "model/sim_params.hpp"
 #include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
+#include "physics/particle_step.hpp"
 #include "sim/local_state.hpp"
 #include "sim/observation.hpp"
 #include "state/particle_store.hpp"
@@ -129,17 +130,12 @@ FirstHalfStep kick_drift(const SimParams& prm, ParticleStore& p, const std::vect
 #pragma omp parallel for reduction(+ : exits) reduction(max : max_disp2) schedule(static)
     for (int64_t i = 0; i < n; ++i) {
         if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
-        const Real inv_m = 1 / p.mass[i];
-        half_kick<typename FS::StateReal>(p.velocity[i], p.force[i], inv_m, dt);
-        if constexpr (FS::kFriction)
-            half_kick<typename FS::StateReal>(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), dt);
-        drift<typename FS::StateReal>(p.position[i], p.velocity[i], dt);
-        const Real z = p.position[i].z;
-        if (!p.exited[i] && z < prm.exit_z) {
-            p.exited[i] = 1;
-            ++exits;
-        }
-        if (z < prm.removal_z) {
+        const Passage passage =
+            first_half<FS>(p.position[i], p.velocity[i], FS::kFriction ? &p.omega[i] : nullptr,
+                           p.force[i], FS::kFriction ? p.torque[i] : Vec3{}, p.mass[i], p.radius[i],
+                           dt, p.exited[i], prm.exit_z, prm.removal_z);
+        exits += passage.exited_now;
+        if (passage.removed) {
             p.active[i] = 0;  // out of the simulation from this step on
             continue;
         }
@@ -155,9 +151,8 @@ void second_kick(const SimParams& prm, ParticleStore& p, const uint8_t* owned = 
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < n; ++i) {
         if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
-        half_kick<typename FS::StateReal>(p.velocity[i], p.force[i], 1 / p.mass[i], prm.dt);
-        if constexpr (FS::kFriction)
-            half_kick<typename FS::StateReal>(p.omega[i], p.torque[i], 1 / sphere_inertia(p.mass[i], p.radius[i]), prm.dt);
+        second_half<FS>(p.velocity[i], FS::kFriction ? &p.omega[i] : nullptr, p.force[i],
+                        FS::kFriction ? p.torque[i] : Vec3{}, p.mass[i], p.radius[i], prm.dt);
     }
 }
 

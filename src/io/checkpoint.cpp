@@ -1,6 +1,8 @@
 #include "io/checkpoint.hpp"
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/hdf5_handle.hpp"
@@ -9,7 +11,12 @@ namespace hopper {
 
 namespace {
 constexpr int64_t kCheckpointFormat = 1;
-}
+
+/// A particle field's dataset, by its element type.
+void read_field(hid_t g, const char* name, std::vector<Vec3>& v) { v = h5_read_vec3(g, name); }
+void read_field(hid_t g, const char* name, std::vector<double>& v) { v = h5_read_doubles(g, name); }
+void read_field(hid_t g, const char* name, std::vector<uint8_t>& v) { v = h5_read_bytes(g, name); }
+}  // namespace
 
 void write_replica_snapshot(hid_t f, const ReplicaSnapshot& snapshot) {
     const StageState& s = snapshot.stage;
@@ -31,18 +38,9 @@ void write_replica_snapshot(hid_t f, const ReplicaSnapshot& snapshot) {
     h5_write_attribute(f, "rotation", static_cast<int64_t>(p.rotation));
     H5Handle g = h5_open_or_create_group(f, "particles");
     h5_write(g, "id", p.id);
-    h5_write(g, "position", p.position);
-    h5_write(g, "velocity", p.velocity);
-    h5_write(g, "force", p.force);
-    h5_write(g, "radius", p.radius);
-    h5_write(g, "mass", p.mass);
-    h5_write(g, "active", p.active);
-    h5_write(g, "exited", p.exited);
-    if (p.rotation) {
-        h5_write(g, "omega", p.omega);
-        h5_write(g, "torque", p.torque);
-        h5_write(g, "wall_history", p.wall_history);
-    }
+    for_each_field([&](const FieldInfo& field, const auto& values) {
+        if (field.present(p.rotation)) h5_write(g, field.name, values);
+    }, p);
     H5Handle c = h5_open_or_create_group(f, "contacts");
     const ContactRows& rows = snapshot.state.rows;
     h5_write(c, "row_start", rows.row_start);
@@ -71,18 +69,14 @@ ReplicaSnapshot read_replica_snapshot(hid_t f, const std::string& where) {
     p.rotation = h5_read_int_attribute(f, "rotation") != 0;
     H5Handle g(H5Gopen2(f, "particles", H5P_DEFAULT), "particles");
     p.id = h5_read_ints(g, "id");
-    p.position = h5_read_vec3(g, "position");
-    p.velocity = h5_read_vec3(g, "velocity");
-    p.force = h5_read_vec3(g, "force");
-    p.radius = h5_read_doubles(g, "radius");
-    p.mass = h5_read_doubles(g, "mass");
-    p.active = h5_read_bytes(g, "active");
-    p.exited = h5_read_bytes(g, "exited");
-    if (p.rotation) {
-        p.omega = h5_read_vec3(g, "omega");
-        p.torque = h5_read_vec3(g, "torque");
-        p.wall_history = h5_read_vec3(g, "wall_history");
-    }
+    for_each_field([&](const FieldInfo& field, auto& values) {
+        if (!field.present(p.rotation)) return;
+        read_field(g, field.name, values);
+        if (values.size() != p.size() * field.width)
+            throw RunError(where + " is damaged: particle field '" + field.name + "' has " +
+                           std::to_string(values.size()) + " values for " +
+                           std::to_string(p.size()) + " particles");
+    }, p);
     H5Handle c(H5Gopen2(f, "contacts", H5P_DEFAULT), "contacts");
     ck.state.rows.row_start = h5_read_ints(c, "row_start");
     ck.state.rows.partner_id = h5_read_ints(c, "partner_id");

@@ -12,20 +12,12 @@
 #include "core/bytes.hpp"
 #include "cpu/contact_rows_builder.hpp"
 #include "mpi/halo_plan.hpp"
+#include "physics/particle_step.hpp"
 #include "sim/decomposition.hpp"
 #include "sim/local_state.hpp"
-#include "sim/particle_record.hpp"
+#include "state/particle_record.hpp"
 
 namespace hopper {
-
-/// A ghost: what the force loop reads of another rank's particle.
-struct GhostRecord {
-    int64_t id;
-    Vec3 x, v, w;
-    Real radius, mass;
-    uint8_t active;
-};
-
 
 /// The host side of one rank of a domain decomposition (docs/architecture.md "Domain decomposition"),
 /// whichever backend steps the particles. The local state holds this rank's owned particles
@@ -76,12 +68,12 @@ public:
     void load(const SimState& state) override {
         const ParticleStore& p = state.particles;
         const int R = m_comm.size();
-        std::vector<std::vector<MigrantRecord>> out(R);
+        std::vector<std::vector<ParticleRecord>> out(R);
         std::vector<std::vector<RowEntry>> out_rows(R);
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (!p.active[i]) continue;
             const int dest = m_map.owner_of(p.position[i]);
-            MigrantRecord r = pack_particle(p, i, FS::kFriction);
+            ParticleRecord r = pack_particle(p, i);
             r.row_length = 0;
             if (state.rows.rows() > i) {
                 for (int64_t k = state.rows.row_start[i]; k < state.rows.row_start[i + 1]; ++k) {
@@ -112,6 +104,14 @@ public:
 
 private:
     using Clock = std::chrono::steady_clock;
+    /// A ghost as received at a rebuild: its record, the rank it came from, its position in
+    /// that rank's list.
+    struct Ghost {
+        using Record = GhostRecord<FS::kFriction>;
+        Record g;
+        int from;
+        int32_t at;
+    };
     static double since(Clock::time_point t0) {
         return std::chrono::duration<double>(Clock::now() - t0).count();
     }
@@ -119,14 +119,8 @@ private:
     void step(StepCounters& c) {
         const auto t0 = Clock::now();
         const FirstHalfStep first = m_engine.first_half(m_state);
-        ++c.step;
-        const int64_t exits = m_comm.sum(first.exits);
-        if (exits > 0) {
-            c.exits += exits;
-            c.last_exit_step = c.step;
-        }
-        const Real half_skin = m_params.skin / 2;
-        if (m_comm.max(first.max_disp2) > half_skin * half_skin) {
+        c.end_step(m_comm.sum(first.exits));
+        if (needs_rebuild(m_comm.max(first.max_disp2), m_params.skin)) {
             const auto m0 = Clock::now();
             rebuild();
             m_stats.migration_seconds += since(m0);
@@ -167,11 +161,11 @@ private:
         const ParticleStore& p = owned.particles;
         const ContactRows& rows = owned.rows;
         const int R = m_comm.size();
-        std::vector<std::vector<MigrantRecord>> out(R);
+        std::vector<std::vector<ParticleRecord>> out(R);
         std::vector<std::vector<RowEntry>> out_rows(R);
         for (std::size_t i = 0; i < p.size(); ++i) {
             const int dest = m_map.owner_of(p.position[i]);
-            MigrantRecord r = pack_particle(p, i, FS::kFriction);
+            ParticleRecord r = pack_particle(p, i);
             r.row_length = static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i]);
             for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k)
                 out_rows[dest].push_back({rows.partner_id[k], FS::kFriction ? rows.history[k] : Vec3{}});
@@ -181,7 +175,7 @@ private:
     }
 
     /// Sends out[r] (with their row entries) to rank r and settles what arrives here.
-    void receive_migrants(const std::vector<std::vector<MigrantRecord>>& out,
+    void receive_migrants(const std::vector<std::vector<ParticleRecord>>& out,
                           const std::vector<std::vector<RowEntry>>& out_rows, bool drop_copies) {
         const int R = m_comm.size();
         std::vector<std::vector<char>> send(R), send_rows(R);
@@ -191,14 +185,14 @@ private:
         }
         const auto got = m_comm.exchange(send);
         const auto got_rows = m_comm.exchange(send_rows);
-        std::vector<MigrantRecord> mine;
+        std::vector<ParticleRecord> mine;
         std::vector<RowEntry> entries;
         std::unordered_set<int64_t> seen;
         for (int r = 0; r < R; ++r) {
-            const auto recs = from_bytes<MigrantRecord>(got[r]);
+            const auto recs = from_bytes<ParticleRecord>(got[r]);
             const auto rows = from_bytes<RowEntry>(got_rows[r]);
             std::size_t e = 0;
-            for (const MigrantRecord& m : recs) {
+            for (const ParticleRecord& m : recs) {
                 const bool copy = drop_copies && seen.count(m.id) > 0;
                 if (!copy) {
                     mine.push_back(m);
@@ -213,7 +207,7 @@ private:
 
     /// Makes `mine` (records with their row entries, in the order received) the owned set,
     /// fetches the ghosts and builds the rows, histories carried over by partner id.
-    void settle_particles(std::vector<MigrantRecord> mine, std::vector<RowEntry> entries) {
+    void settle_particles(std::vector<ParticleRecord> mine, std::vector<RowEntry> entries) {
         // rows of each record, then everything in id order
         std::vector<int64_t> first(mine.size() + 1, 0);
         for (std::size_t k = 0; k < mine.size(); ++k) first[k + 1] = first[k] + mine[k].row_length;
@@ -223,27 +217,23 @@ private:
 
         // ghosts from the other ranks, planned from the owned positions
         std::vector<Vec3> owned_x;
-        for (std::size_t k : order) owned_x.push_back(mine[k].x);
+        for (std::size_t k : order) owned_x.push_back(mine[k].position[0]);
         const HaloPlan plan = plan_halo(m_map, m_comm.rank(), owned_x, std::vector<uint8_t>(owned_x.size(), 1));
         const int R = m_comm.size();
         std::vector<std::vector<char>> send(R);
         for (int r = 0; r < R; ++r) {
-            std::vector<GhostRecord> g;
-            for (int32_t q : plan.send[r]) {
-                const MigrantRecord& m = mine[order[q]];
-                g.push_back({m.id, m.x, m.v, m.w, m.radius, m.mass, m.active});
+            std::vector<typename Ghost::Record> g(plan.send[r].size());
+            for (std::size_t k = 0; k < g.size(); ++k) {
+                const std::size_t at = order[plan.send[r][k]];
+                g[k].id = mine[at].id;
+                pack_halo(mine[at], 0, 0, g[k].fields);  // a record's fields are arrays of `width`
             }
             send[r] = to_bytes(g);
         }
         const auto got = m_comm.exchange(send);
-        struct Ghost {
-            GhostRecord g;
-            int from;
-            int32_t at;  ///< position in the sender's list
-        };
         std::vector<Ghost> ghosts;
         for (int r = 0; r < R; ++r) {
-            const auto recs = from_bytes<GhostRecord>(got[r]);
+            const auto recs = from_bytes<typename Ghost::Record>(got[r]);
             for (std::size_t k = 0; k < recs.size(); ++k) ghosts.push_back({recs[k], r, static_cast<int32_t>(k)});
         }
         std::sort(ghosts.begin(), ghosts.end(), [](const Ghost& a, const Ghost& b) { return a.g.id < b.g.id; });
@@ -260,7 +250,7 @@ private:
         while (a < order.size() || b < ghosts.size()) {
             const bool take_owned = b == ghosts.size() || (a < order.size() && mine[order[a]].id < ghosts[b].g.id);
             if (take_owned) {
-                const MigrantRecord& m = mine[order[a]];
+                const ParticleRecord& m = mine[order[a]];
                 append_particle(p, m);
                 for (int64_t k = first[order[a]]; k < first[order[a] + 1]; ++k) {
                     old.partner.push_back(-1);
@@ -272,8 +262,8 @@ private:
                 ++a;
             } else {
                 const Ghost& g = ghosts[b];
-                p.append(g.g.id, g.g.x, g.g.v, g.g.w, g.g.radius, g.g.mass, Vec3{});
-                p.active.back() = g.g.active;
+                p.append(g.g.id, Vec3{}, Vec3{}, Vec3{}, 0, 0, Vec3{});
+                unpack_halo(g.g.fields, p, p.size() - 1, 0);
                 m_state.ghost_slots[g.from].push_back(static_cast<int32_t>(p.size() - 1));
                 m_state.owned.push_back(0);
                 ++b;

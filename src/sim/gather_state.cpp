@@ -5,17 +5,17 @@
 #include <unordered_map>
 
 #include "core/bytes.hpp"
-#include "sim/particle_record.hpp"
+#include "state/particle_record.hpp"
 
 namespace hopper {
 
 SimState gather_state(const Comm& comm, const SimState& owned) {
     const ParticleStore& p = owned.particles;
     const ContactRows& rows = owned.rows;
-    std::vector<MigrantRecord> recs;
+    std::vector<ParticleRecord> recs;
     std::vector<RowEntry> entries;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        MigrantRecord r = pack_particle(p, i, p.rotation);
+        ParticleRecord r = pack_particle(p, i);
         const bool has_row = rows.rows() > i;
         const int64_t begin = has_row ? rows.row_start[i] : 0, end = has_row ? rows.row_start[i + 1] : 0;
         r.row_length = static_cast<int32_t>(end - begin);
@@ -26,7 +26,7 @@ SimState gather_state(const Comm& comm, const SimState& owned) {
     int64_t rotation = p.rotation ? 1 : 0;
     rotation = comm.sum(rotation);  // a rank without particles does not know
     // rank order is kept by the gather, so the records and their entries stay aligned
-    const auto all = from_bytes<MigrantRecord>(comm.gather(to_bytes(recs)));
+    const auto all = from_bytes<ParticleRecord>(comm.gather(to_bytes(recs)));
     const auto all_entries = from_bytes<RowEntry>(comm.gather(to_bytes(entries)));
     SimState out;
     if (comm.rank() != 0) return out;

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/vec3.hpp"
+#include "state/particle_record.hpp"
 #include "state/particle_store.hpp"
 
 namespace hopper {
@@ -11,19 +12,6 @@ namespace hopper {
 struct FirstHalfStep {
     int64_t exits = 0;     ///< particles counted out of the orifice this step
     Real max_disp2 = 0;    ///< largest squared displacement since the last rebuild
-};
-
-/// The per-step refresh of a ghost (the rest does not change between rebuilds): position,
-/// velocity and flag, and the spin only where the feature set has rotation.
-template <bool kSpin>
-struct GhostUpdate {
-    Vec3 x, v, w;
-    uint8_t active;
-};
-template <>
-struct GhostUpdate<false> {
-    Vec3 x, v;
-    uint8_t active;
 };
 
 /// One rank's particles of a decomposition, as planned on the host at each rebuild.

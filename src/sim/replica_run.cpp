@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "model/features.hpp"
 #include "physics/particle_forces.hpp"
+#include "sim/run_limits.hpp"
 
 namespace hopper {
 
@@ -95,12 +96,15 @@ void ReplicaRun::insert_next_layer() {
 }
 
 void ReplicaRun::watchdog(const Observation& obs) const {
-    const int64_t nonfinite = m_comm.sum(obs.nonfinite), escaped = m_comm.sum(obs.escaped);
-    const Real fastest = m_comm.max(obs.max_speed);
-    const Real deepest = m_comm.max(obs.max_overlap);
+    Observation totals;
+    totals.nonfinite = m_comm.sum(obs.nonfinite);
+    totals.escaped = m_comm.sum(obs.escaped);
+    totals.max_speed = m_comm.max(obs.max_speed);
+    totals.max_overlap = m_comm.max(obs.max_overlap);
     const Real limit = m_params.speed_limit;
-    if (deepest > kMaxOverlapRatio) overlap_watchdog(deepest);
-    if (nonfinite == 0 && escaped == 0 && fastest <= limit) return;
+    const Breach breach = breached_limit(totals, limit);
+    if (breach == Breach::kNone) return;
+    if (breach == Breach::kOverlap) overlap_watchdog(totals);
     SimState state;
     m_backend->store(state);
     const ParticleStore& p = state.particles;
@@ -116,17 +120,13 @@ void ReplicaRun::watchdog(const Observation& obs) const {
                                 p.position[i].x, p.position[i].y, p.position[i].z, v);
         ++listed;
     }
-    throw UnstableRun(fmt::format(
-        "the run went unstable at step {} (t = {:.6f} s, {} stage): {} particle(s) with NaN or "
-        "infinite values, {} outside the funnel wall, fastest {:.4g} m/s against the limit "
-        "{:.4g} m/s (10x the expected impact speed or the free-fall speed over a diameter); "
-        "reduce time_step (see hopper info){}",
-        m_stage.counters.step, time(), stage_name(m_stage.stage), nonfinite, escaped, fastest,
-        limit, culprits));
+    throw UnstableRun(fmt::format("the run went unstable at step {} (t = {:.6f} s, {} stage): {}{}",
+                                  m_stage.counters.step, time(), stage_name(m_stage.stage),
+                                  breach_message(breach, totals, limit), culprits));
 }
 
 /// A contact deeper than kMaxOverlapRatio of a radius: stops with the deepest particles.
-void ReplicaRun::overlap_watchdog(Real deepest) const {
+void ReplicaRun::overlap_watchdog(const Observation& totals) const {
     SimState state;
     m_backend->store(state);
     const ParticleStore& p = state.particles;
@@ -152,11 +152,9 @@ void ReplicaRun::overlap_watchdog(Real deepest) const {
             ++listed;
         }
     }
-    throw UnstableRun(fmt::format(
-        "the run went unstable at step {} (t = {:.6f} s, {} stage): a contact overlaps by {:.3g} "
-        "of a particle radius, beyond the limit {:g}; the material is too soft for its load or "
-        "the time step too large (see hopper info){}",
-        m_stage.counters.step, time(), stage_name(m_stage.stage), deepest, kMaxOverlapRatio, culprits));
+    throw UnstableRun(fmt::format("the run went unstable at step {} (t = {:.6f} s, {} stage): {}{}",
+                                  m_stage.counters.step, time(), stage_name(m_stage.stage),
+                                  breach_message(Breach::kOverlap, totals, m_params.speed_limit), culprits));
 }
 
 /// Energy from nowhere in the closed, settling pile (ClosedEnergyWatchdog) stops the run.

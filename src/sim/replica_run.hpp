@@ -58,7 +58,7 @@ public:
 private:
     void check(Observation& obs);
     void watchdog(const Observation& obs) const;
-    [[noreturn]] void overlap_watchdog(Real deepest) const;
+    [[noreturn]] void overlap_watchdog(const Observation& totals) const;
     void closed_system_watchdog(int64_t kinetic, int64_t potential, int64_t active);
     void insert_next_layer();
 

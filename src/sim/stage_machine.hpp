@@ -13,6 +13,15 @@ struct StepCounters {
     int64_t exits = 0;            ///< particles counted out of the orifice so far
     int64_t last_exit_step = -1;  ///< step of the latest exit
     int64_t rebuilds = 0;         ///< neighbour rebuilds (diagnostic; never changes results)
+
+    /// A step has ended with `new_exits` particles counted out of the orifice in it.
+    HOPPER_HD void end_step(int64_t new_exits) {
+        ++step;
+        if (new_exits > 0) {
+            exits += new_exits;
+            last_exit_step = step;
+        }
+    }
 };
 
 /// The stage machine's own state: with the particles and contact rows it is all a checkpoint

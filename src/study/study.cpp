@@ -60,18 +60,6 @@ void set_pack(StudyConfiguration& cfg, const YAML::Node& scene) {
 
 }  // namespace
 
-std::string pool_key(const SceneDesc& s) {
-    auto mat = [](const MaterialDesc& m) {
-        return fmt::format("{}/{}/{}/{}", m.young_modulus, m.poisson_ratio, m.friction, m.restitution);
-    };
-    return fmt::format("{}|N{}|d{}|rho{}|{}|{}|{}|D0{}|g{}|dt{}|skin{}|pour{}/{}/{}/{}|check{}|{}{}",
-                       derive_features(s).describe(), s.count, s.diameter, s.density,
-                       mat(s.particle), mat(s.wall), s.clamp_tensile, s.funnel_diameter, s.gravity,
-                       s.time_step, s.neighbor_skin, static_cast<int>(s.pour_mode), s.pour_height,
-                       s.pour_speed, s.pour_speed_spread, s.check_every, s.run_settle,
-                       s.run_discharge);
-}
-
 StudyDesc parse_study(const std::string& text, const std::string& path) {
     YAML::Node root;
     try {

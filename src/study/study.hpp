@@ -41,9 +41,4 @@ struct StudyDesc {
 StudyDesc load_study(const std::string& path);
 StudyDesc parse_study(const std::string& text, const std::string& path);
 
-/// Configurations that may share one replica pool: everything but the per-slot funnel
-/// opening, cone angle within the same feature set, seed, stage rules and discharge depths
-/// is equal.
-std::string pool_key(const SceneDesc& s);
-
 }  // namespace hopper

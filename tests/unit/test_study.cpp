@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "sim/pool_key.hpp"
 #include "study/study.hpp"
 
 using namespace hopper;
