@@ -96,16 +96,16 @@ set(HOPPER_CORE_SOURCES
   src/scene/initial_overlaps.cpp
   src/model/features.cpp
   src/model/sim_params.cpp
-  src/model/timestep_analysis.cpp
+  src/scene/timestep_analysis.cpp
   src/model/precision_check.cpp
   src/state/particle_store.cpp
-  src/cpu/contact_rows_builder.cpp
+  src/state/contact_rows_builder.cpp
   src/cpu/cpu_backend.cpp
   src/cpu/cpu_replica_pool.cpp
   src/cpu/decomposed_cpu_backend.cpp
-  src/sim/backend_factory.cpp
-  src/sim/comm.cpp
-  src/sim/gather_state.cpp
+  src/backends/backend_factory.cpp
+  mpi/world_comm.cpp
+  src/decomposition/gather_state.cpp
   src/study/study.cpp
   src/study/wall_time_budget.cpp
   src/io/study_file.cpp
@@ -123,8 +123,8 @@ set(HOPPER_CORE_SOURCES
   src/io/checkpoint.cpp
   src/io/pool_image_file.cpp
   src/io/pack_file.cpp
-  mpi/ownership_map.cpp
-  mpi/halo_plan.cpp
+  src/decomposition/ownership_map.cpp
+  src/decomposition/halo_plan.cpp
 )
 list(TRANSFORM HOPPER_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 function(hopper_core_library name)

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "cuda/device_engine.hpp"
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 
 namespace hopper {
 

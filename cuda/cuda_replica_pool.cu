@@ -6,7 +6,7 @@
 
 #include "core/error.hpp"
 #include "cuda/device_engine.hpp"
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 #include "sim/closed_energy_watchdog.hpp"
 #include "sim/pool_key.hpp"
 #include "sim/run_limits.hpp"

@@ -3,8 +3,8 @@
 #include <vector>
 
 #include "cuda/device_engine.hpp"
-#include "sim/backend_factory.hpp"
-#include "sim/decomposed_backend_of.hpp"
+#include "backends/backend_factory.hpp"
+#include "decomposition/decomposed_backend_of.hpp"
 
 namespace hopper {
 

@@ -10,7 +10,7 @@
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_result.hpp"
 

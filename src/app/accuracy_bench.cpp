@@ -18,7 +18,7 @@
 #include "core/error.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_run.hpp"
 

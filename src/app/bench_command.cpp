@@ -11,8 +11,8 @@
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
 #include "sim/backend.hpp"
-#include "sim/backend_factory.hpp"
-#include "sim/decomposition.hpp"
+#include "backends/backend_factory.hpp"
+#include "decomposition/decomposed_backend.hpp"
 #include "sim/replica_run.hpp"
 
 namespace hopper {

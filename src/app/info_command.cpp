@@ -5,10 +5,10 @@
 #include "app/commands.hpp"
 #include "model/features.hpp"
 #include "model/precision_check.hpp"
-#include "model/timestep_analysis.hpp"
+#include "scene/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
 #include "scene/rough_floor.hpp"
-#include "state/memory_estimate.hpp"
+#include "model/memory_estimate.hpp"
 
 namespace hopper {
 

@@ -14,7 +14,7 @@
 #include "io/pool_image_file.hpp"
 #include "io/study_file.hpp"
 #include "model/precision_check.hpp"
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 #include "study/avalanche_mean.hpp"
 #include "sim/pool_key.hpp"
 #include "study/study.hpp"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cpu/contact_rows_builder.hpp"
+#include "state/contact_rows_builder.hpp"
 #include "cpu/force_loops.hpp"
 #include "physics/integration.hpp"
 #include "sim/backend.hpp"

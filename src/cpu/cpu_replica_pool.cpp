@@ -2,7 +2,7 @@
 
 #include <optional>
 
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 #include "sim/shared_packs.hpp"
 

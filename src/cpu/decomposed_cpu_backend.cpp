@@ -1,5 +1,5 @@
 #include "cpu/force_loops.hpp"
-#include "sim/decomposed_backend_of.hpp"
+#include "decomposition/decomposed_backend_of.hpp"
 
 namespace hopper {
 

@@ -6,7 +6,6 @@
 #include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
 #include "physics/particle_step.hpp"
-#include "sim/local_state.hpp"
 #include "sim/observation.hpp"
 #include "state/particle_store.hpp"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/timestep_analysis.hpp"
+#include "scene/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
 #include "scene/rough_floor.hpp"
 

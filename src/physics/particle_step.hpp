@@ -13,6 +13,12 @@ struct Passage {
     bool removed = false;     ///< it is below the removal plane: out of the simulation
 };
 
+/// What the first half of a step reports over a backend's particles.
+struct FirstHalfStep {
+    int64_t exits = 0;   ///< particles counted out of the orifice this step
+    Real max_disp2 = 0;  ///< largest squared displacement since the last rebuild
+};
+
 /// Velocity Verlet's first half for one moving particle (docs/model.md §6): the half kick of
 /// v and, with friction, of the spin `w` (nullptr without), and the drift; then the outlet's
 /// rules (docs/model.md §7): counted out once, when its centre passes below exit_z (`exited`

@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "core/fnv1a.hpp"
 #include "io/pack_file.hpp"
-#include "model/timestep_analysis.hpp"
+#include "scene/timestep_analysis.hpp"
 #include "physics/timestep.hpp"
 #include "scene/funnel_shape.hpp"
 #include "scene/initial_overlaps.hpp"

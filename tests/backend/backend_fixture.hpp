@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 
 namespace hopper::test {
 

@@ -15,7 +15,7 @@
 #include "physics/particle_forces.hpp"
 #include "scene/rough_floor.hpp"
 #include "backend_fixture.hpp"
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 #include "study/study.hpp"
 #include "test_support.hpp"

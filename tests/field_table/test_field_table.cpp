@@ -8,8 +8,8 @@
 #include <filesystem>
 
 #include "io/checkpoint.hpp"
-#include "sim/decomposition.hpp"
-#include "sim/gather_state.hpp"
+#include "decomposition/decomposed_backend.hpp"
+#include "decomposition/gather_state.hpp"
 #include "sim/pour.hpp"
 #include "state/particle_record.hpp"
 #include "tagged.hpp"

@@ -9,8 +9,8 @@
 #include <map>
 
 #include "core/bytes.hpp"
-#include "sim/backend_factory.hpp"
-#include "sim/decomposition.hpp"
+#include "backends/backend_factory.hpp"
+#include "decomposition/decomposed_backend.hpp"
 #include "sim/replica_run.hpp"
 #include "test_support.hpp"
 

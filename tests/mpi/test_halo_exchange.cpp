@@ -9,7 +9,7 @@
 #include <set>
 
 #include "core/bytes.hpp"
-#include "mpi/halo_plan.hpp"
+#include "decomposition/halo_plan.hpp"
 #include "sim/comm.hpp"
 
 using namespace hopper;

@@ -1,7 +1,7 @@
 // Contact rows: partners within the cutoff, sorted by partner id, history carried by id.
 #include <gtest/gtest.h>
 
-#include "cpu/contact_rows_builder.hpp"
+#include "state/contact_rows_builder.hpp"
 
 using namespace hopper;
 

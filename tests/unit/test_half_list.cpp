@@ -10,7 +10,7 @@
 #include <cstring>
 #include <random>
 
-#include "cpu/contact_rows_builder.hpp"
+#include "state/contact_rows_builder.hpp"
 #include "cpu/force_loops.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"

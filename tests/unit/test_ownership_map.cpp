@@ -6,7 +6,7 @@
 #include <set>
 
 #include "core/error.hpp"
-#include "mpi/ownership_map.hpp"
+#include "decomposition/ownership_map.hpp"
 
 using namespace hopper;
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "model/timestep_analysis.hpp"
+#include "scene/timestep_analysis.hpp"
 #include "physics/timestep.hpp"
 #include "scene/scene.hpp"
 

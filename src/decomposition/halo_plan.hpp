@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "mpi/ownership_map.hpp"
+#include "decomposition/ownership_map.hpp"
 
 namespace hopper {
 

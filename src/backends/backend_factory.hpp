@@ -7,7 +7,7 @@
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
-#include "sim/decomposition.hpp"
+#include "decomposition/decomposed_backend.hpp"
 #include "sim/replica_pool.hpp"
 
 namespace hopper {
@@ -41,7 +41,7 @@ std::unique_ptr<Backend> make_backend(BackendKind kind, const Features& features
 /// scene's features, time step, materials and particle count.
 std::unique_ptr<ReplicaPool> make_replica_pool(BackendKind kind, const SceneDesc& base, int slots);
 
-/// One rank's backend of a domain decomposition (sim/decomposition.hpp), on the CPU or on
+/// One rank's backend of a domain decomposition (decomposition/decomposed_backend.hpp), on the CPU or on
 /// this rank's GPU.
 std::unique_ptr<DecomposedBackend> make_decomposed_backend(BackendKind kind, const Features& features,
                                                            const SimParams& params, const Comm& comm,

@@ -3,7 +3,7 @@
 
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
-#include "mpi/ownership_map.hpp"
+#include "decomposition/ownership_map.hpp"
 #include "sim/backend.hpp"
 #include "sim/comm.hpp"
 

@@ -1,4 +1,4 @@
-#include "cpu/contact_rows_builder.hpp"
+#include "state/contact_rows_builder.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "model/timestep_analysis.hpp"
+#include "scene/timestep_analysis.hpp"
 
 #include <fmt/format.h>
 

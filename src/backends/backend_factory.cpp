@@ -1,4 +1,4 @@
-#include "sim/backend_factory.hpp"
+#include "backends/backend_factory.hpp"
 
 #include <cstdlib>
 #include <string>

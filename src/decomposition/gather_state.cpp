@@ -1,4 +1,4 @@
-#include "sim/gather_state.hpp"
+#include "decomposition/gather_state.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "core/bytes.hpp"
-#include "cpu/contact_rows_builder.hpp"
-#include "mpi/halo_plan.hpp"
+#include "state/contact_rows_builder.hpp"
+#include "decomposition/halo_plan.hpp"
 #include "physics/particle_step.hpp"
-#include "sim/decomposition.hpp"
-#include "sim/local_state.hpp"
+#include "decomposition/decomposed_backend.hpp"
+#include "decomposition/local_state.hpp"
 #include "state/particle_record.hpp"
 
 namespace hopper {

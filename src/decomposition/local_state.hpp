@@ -8,12 +8,6 @@
 
 namespace hopper {
 
-/// What the first half of a step reports.
-struct FirstHalfStep {
-    int64_t exits = 0;     ///< particles counted out of the orifice this step
-    Real max_disp2 = 0;    ///< largest squared displacement since the last rebuild
-};
-
 /// One rank's particles of a decomposition, as planned on the host at each rebuild.
 struct LocalState {
     ParticleStore p;               ///< owned particles and ghosts, in id order

@@ -1,4 +1,4 @@
-#include "mpi/halo_plan.hpp"
+#include "decomposition/halo_plan.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "mpi/ownership_map.hpp"
+#include "decomposition/ownership_map.hpp"
 
 #include <algorithm>
 #include <cmath>
