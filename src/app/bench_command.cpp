@@ -228,6 +228,7 @@ void bench_large(const BenchOptions& o, Precision precision) {
 struct RankTiming {
     double us_per_step, halo_fraction, migration_fraction;
     int64_t owned, ghosts, cost, rebuilds;
+    int64_t ghosts_sent, refresh_bytes, migrants, rebuild_bytes;  ///< sent to other ranks
 };
 
 /// The scene from a lattice pile, decomposed over the ranks of world_comm() with cost-balanced
@@ -259,6 +260,7 @@ int bench_decomposition(const BenchOptions& o) {
         fmt::print("| map | ranks | us/step | halo % | migration % | imbalance | rebuilds | "
                    "particles per rank | ghosts per rank |\n|---|---|---|---|---|---|---|---|---|\n");
     }
+    std::string exchange;  // the second table, what the largest sender sends
     for (const auto& [name, map] : maps) {
         auto backend = make_decomposed_cpu_backend(f, prm, comm, map);
         backend->load(pile);
@@ -270,7 +272,9 @@ int bench_decomposition(const BenchOptions& o) {
         const double step = b.step_seconds - a.step_seconds;
         const RankTiming mine{1e6 * step / o.steps, (b.halo_seconds - a.halo_seconds) / step,
                               (b.migration_seconds - a.migration_seconds) / step, b.owned,
-                              b.ghosts, b.owned + b.contacts, b.rebuilds - a.rebuilds};
+                              b.ghosts, b.owned + b.contacts, b.rebuilds - a.rebuilds,
+                              b.ghosts_sent, b.refresh_bytes, b.migrants - a.migrants,
+                              b.rebuild_bytes - a.rebuild_bytes};
         std::vector<char> bytes(sizeof mine);
         std::memcpy(bytes.data(), &mine, sizeof mine);
         const std::vector<char> all = comm.gather(bytes);
@@ -278,6 +282,7 @@ int bench_decomposition(const BenchOptions& o) {
         std::vector<RankTiming> t(all.size() / sizeof(RankTiming));
         std::memcpy(t.data(), all.data(), all.size());
         double slowest = 0, halo = 0, migration = 0, total_cost = 0, max_cost = 0;
+        int64_t sent = 0, refresh = 0, migrants = 0, rebuild_bytes = 0;  // largest over the ranks
         std::string owned, ghosts;
         for (const RankTiming& r : t) {
             slowest = std::max(slowest, r.us_per_step);
@@ -287,12 +292,26 @@ int bench_decomposition(const BenchOptions& o) {
             max_cost = std::max<double>(max_cost, r.cost);
             owned += (owned.empty() ? "" : " / ") + std::to_string(r.owned);
             ghosts += (ghosts.empty() ? "" : " / ") + std::to_string(r.ghosts);
+            sent = std::max(sent, r.ghosts_sent);
+            refresh = std::max(refresh, r.refresh_bytes);
+            migrants = std::max(migrants, r.migrants);
+            rebuild_bytes = std::max(rebuild_bytes, r.rebuild_bytes);
         }
         fmt::print("| {} | {} | {:.0f} | {:.1f} | {:.1f} | {:.3f} | {} | {} | {} |\n", name,
                    comm.size(), slowest, 100 * halo, 100 * migration,
                    max_cost / (total_cost / t.size()), t[0].rebuilds, owned, ghosts);
+        const double rebuilds = std::max<int64_t>(t[0].rebuilds, 1);
+        exchange += fmt::format("| {} | {} | {:.0f} | {} | {} | {:.0f} | {:.0f} |\n", name,
+                                comm.size(), o.steps / rebuilds, sent, refresh,
+                                migrants / rebuilds, rebuild_bytes / rebuilds);
         std::fflush(stdout);
     }
+    if (comm.rank() == 0)
+        fmt::print("\nWhat the largest sender sends to other ranks (the timed steps):\n\n"
+                   "| map | ranks | steps per rebuild | ghost refreshes per step | refresh bytes "
+                   "per step | migrants per rebuild | bytes per rebuild |\n"
+                   "|---|---|---|---|---|---|---|\n{}",
+                   exchange);
     return 0;
 }
 

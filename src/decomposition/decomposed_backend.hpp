@@ -20,6 +20,11 @@ struct DecompositionStats {
     double halo_seconds = 0;       ///< ghost refreshes between rebuilds
     double migration_seconds = 0;  ///< rebuilds: migration, ghost planning and rows
     int64_t owned = 0, ghosts = 0, contacts = 0;  ///< now
+    // what this rank sends (the decomposition's projection, bench/results/decomposition.md)
+    int64_t ghosts_sent = 0;         ///< ghost refreshes sent each step, now
+    int64_t refresh_bytes = 0;       ///< their bytes per step, now
+    int64_t migrants = 0;            ///< particles sent to another rank at rebuilds, so far
+    int64_t rebuild_bytes = 0;       ///< bytes sent to other ranks at rebuilds, so far
 };
 
 /// A backend of one rank of a decomposition.

@@ -167,6 +167,10 @@ private:
             const int dest = m_map.owner_of(p.position[i]);
             ParticleRecord r = pack_particle(p, i);
             r.row_length = static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i]);
+            if (dest != m_comm.rank()) {
+                ++m_stats.migrants;
+                m_stats.rebuild_bytes += sizeof(ParticleRecord) + r.row_length * sizeof(RowEntry);
+            }
             for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k)
                 out_rows[dest].push_back({rows.partner_id[k], FS::kFriction ? rows.history[k] : Vec3{}});
             out[dest].push_back(r);
@@ -229,6 +233,7 @@ private:
                 pack_halo(mine[at], 0, 0, g[k].fields);  // a record's fields are arrays of `width`
             }
             send[r] = to_bytes(g);
+            if (r != m_comm.rank()) m_stats.rebuild_bytes += static_cast<int64_t>(send[r].size());
         }
         const auto got = m_comm.exchange(send);
         std::vector<Ghost> ghosts;
@@ -273,8 +278,12 @@ private:
         // ghost_slots[r] is in id order, the order rank r sent them in: the refreshes
         // arrive in the same order
         m_state.send.assign(R, {});
-        for (int r = 0; r < R; ++r)
+        m_stats.ghosts_sent = 0;
+        for (int r = 0; r < R; ++r) {
             for (int32_t q : plan.send[r]) m_state.send[r].push_back(send_index[q]);
+            if (r != m_comm.rank()) m_stats.ghosts_sent += static_cast<int64_t>(plan.send[r].size());
+        }
+        m_stats.refresh_bytes = m_stats.ghosts_sent * static_cast<int64_t>(sizeof(GhostUpdate<FS::kFriction>));
 
         std::vector<int32_t> identity(p.size());
         std::iota(identity.begin(), identity.end(), 0);
