@@ -110,12 +110,16 @@ OwnershipMap make_graph_map(const CoarseGrid& grid, const std::vector<double>& c
     // the face-neighbour graph of the coarse cells, CSR
     std::vector<idx_t> xadj{0}, adjncy, vwgt;
     const double max_cost = std::max(1.0, *std::max_element(cell_cost.begin(), cell_cost.end()));
+    // the weights' sum must fit METIS's 32-bit idx_t (a million-particle box overflowed it at a
+    // scale of 1e4, and METIS then put every cell on one rank): at most 2^30 in all
+    const double relative = std::accumulate(cell_cost.begin(), cell_cost.end(), 0.0) / max_cost;
+    const double scale = std::min(1e4, (double(1 << 30) - grid.cells()) / std::max(relative, 1.0));
     for (int z = 0; z < grid.nz; ++z)
         for (int y = 0; y < grid.ny; ++y)
             for (int x = 0; x < grid.nx; ++x) {
                 const int k = (z * grid.ny + y) * grid.nx + x;
                 // integer weights, at least 1 so empty cells still count a little
-                vwgt.push_back(1 + static_cast<idx_t>(std::llround(1e4 * cell_cost[k] / max_cost)));
+                vwgt.push_back(1 + static_cast<idx_t>(std::llround(scale * cell_cost[k] / max_cost)));
                 const int nb[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z},
                                       {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
                 for (const auto& n : nb) {

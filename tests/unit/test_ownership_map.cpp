@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
 #include <set>
 
 #include "core/error.hpp"
@@ -74,6 +75,21 @@ TEST(OwnershipMap, GraphPartitionIsBalancedAndRepeatable) {
     EXPECT_EQ(ranks, (std::set<int>{0, 1, 2, 3}));
     EXPECT_LT(m.imbalance(cost), 1.1);
     EXPECT_EQ(make_graph_map(g, cost, 4).owner, m.owner);  // every rank computes the same map
+}
+
+// A wide box of many small coarse cells, most holding one or two particles: scaled to 1e4
+// per unit of the fullest cell, its weights once summed past METIS's 32-bit range, and every
+// cell went to one rank (seen on input/box_1M.yaml).
+TEST(OwnershipMap, GraphPartitionOfAWideBoxOfManyCellsIsBalanced) {
+    const CoarseGrid g = make_coarse_grid(55e-3, 0, 44e-3, 1.1e-3);
+    std::vector<double> cost(g.cells(), 0.0);
+    const int full_layers = 3 * g.nz / 4;
+    for (int k = 0; k < g.cells(); ++k)
+        if (k / (g.nx * g.ny) < full_layers) cost[k] = 1;  // one particle each
+    const double relative = std::accumulate(cost.begin(), cost.end(), 0.0);  // over the fullest, 1
+    ASSERT_GT(1e4 * relative, 2.2e9) << "the weights must pass 2^31 at the old scale";
+    const OwnershipMap m = make_graph_map(g, cost, 4);
+    EXPECT_LT(m.imbalance(cost), 1.1);
 }
 #else
 TEST(OwnershipMap, GraphPartitionNeedsMetis) {
