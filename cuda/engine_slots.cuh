@@ -176,10 +176,13 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows,
     // the slot is in cell order: position k holds particle id_at[k]; the store is in id order
     std::vector<int64_t> at(n);
     for (int64_t k = 0; k < n; ++k) at[id_at[k]] = k;
+    // the particles still in the simulation: kActive and kFixed (the store's kMovingParticle
+    // and kFixedParticle)
+    auto kept = [&](int64_t q) { return state[q] == kActive || state[q] == kFixed; };
     std::vector<int32_t> index_of(n, -1);
     for (int64_t id = 0; id < n; ++id) {
         const int64_t q = at[id];
-        if (state[q] != kActive && state[q] != kFixed) continue;  // kMovingParticle, kFixedParticle
+        if (!kept(q)) continue;
         index_of[id] = static_cast<int32_t>(p.size());
         p.id.push_back(id);
         for_each_field([&](const FieldInfo& f, auto& to, const auto& from) {
@@ -189,7 +192,7 @@ void DeviceEngine<FS>::store_slot(int slot, ParticleStore& p, ContactRows& rows,
     }
     for (int64_t id = 0; id < n; ++id) {
         const int64_t q = at[id];
-        if (state[q] != kActive && state[q] != kFixed) continue;
+        if (!kept(q)) continue;
         for (int e = 0; e < count[q]; ++e) {
             const int64_t pq = partner[e * n + q] - base;
             const int64_t pid = id_at[pq];
