@@ -47,8 +47,8 @@ void DeviceEngine<FS>::unpack_ghosts(const int32_t* idx, int64_t count, const Up
 // ---- host-driven slots -------------------------------------------------------------------------
 
 namespace {
-/// Planes of n values for every field a feature set with (or without) rotation has, each
-/// value `fill` (the slot layout on the host).
+/// Planes of n values (the slot layout, on the host) for every field a feature set with (or
+/// without) rotation has: zeros, radius and mass 1, and the given state and exit flag.
 ParticleFields<HostArray> blank_planes(int64_t n, bool rotation, uint8_t active, uint8_t exited) {
     ParticleFields<HostArray> planes;
     for_each_field([&](const FieldInfo& f, auto& v) {
