@@ -4,14 +4,14 @@
 #include <memory>
 #include <string>
 
+#include "backends/backend_factory.hpp"
 #include "core/error.hpp"
 #include "cuda/device_engine.hpp"
-#include "backends/backend_factory.hpp"
 #include "sim/closed_energy_watchdog.hpp"
 #include "sim/pool_key.hpp"
-#include "sim/run_limits.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_run.hpp"
+#include "sim/run_limits.hpp"
 #include "sim/shared_packs.hpp"
 
 namespace hopper {
@@ -28,7 +28,7 @@ template <class FS>
 class CudaReplicaPool final : public ReplicaPool {
 public:
     CudaReplicaPool(const SceneDesc& base, int slots)
-        : m_base(base), m_features(derive_features(base)), m_params(make_sim_params(base)),
+        : m_base(base), m_params(make_sim_params(base)),
           m_key(pool_key(base)), m_engine(m_params, slots, base.check_every) {}
 
     std::string name() const override { return "cuda"; }
@@ -245,7 +245,6 @@ private:
 
     const SceneDesc& m_base;
     int64_t m_pours = 0;
-    Features m_features;
     SimParams m_params;
     std::string m_key;  ///< pool_key of the base scene
     cuda::DeviceEngine<FS> m_engine;

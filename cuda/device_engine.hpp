@@ -11,11 +11,11 @@
 #include "cuda/device_buffer.hpp"
 #include "cuda/device_layout.hpp"
 #include "model/sim_params.hpp"
-#include "sim/backend.hpp"
 #include "physics/particle_step.hpp"
-#include "state/particle_record.hpp"
+#include "sim/backend.hpp"
 #include "sim/pour.hpp"
 #include "state/particle_fields.hpp"
+#include "state/particle_record.hpp"
 #include "state/particle_store.hpp"
 
 namespace hopper::cuda {
@@ -123,7 +123,6 @@ private:
     void abandon_capture(const std::exception& e);
     void capture_rebuild();
     cudaGraphExec_t chunk_graph(int64_t steps, bool checks);
-    void launch_step_kernels(bool use_graph_condition);
     void launch_check_kernels();
     void run_direct(int64_t steps, bool checks);
     void rebuild_now();

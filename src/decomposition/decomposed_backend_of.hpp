@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "core/bytes.hpp"
-#include "state/contact_rows_builder.hpp"
-#include "decomposition/halo_plan.hpp"
-#include "physics/particle_step.hpp"
 #include "decomposition/decomposed_backend.hpp"
+#include "decomposition/halo_plan.hpp"
 #include "decomposition/local_state.hpp"
+#include "physics/particle_step.hpp"
+#include "state/contact_rows_builder.hpp"
 #include "state/particle_record.hpp"
 
 namespace hopper {
@@ -233,7 +233,7 @@ private:
                 pack_halo(mine[at], 0, 0, g[k].fields);  // a record's fields are arrays of `width`
             }
             send[r] = to_bytes(g);
-            if (r != m_comm.rank()) m_stats.rebuild_bytes += static_cast<int64_t>(send[r].size());
+            m_stats.rebuild_bytes += static_cast<int64_t>(send[r].size());  // never to itself
         }
         const auto got = m_comm.exchange(send);
         std::vector<Ghost> ghosts;
@@ -278,11 +278,9 @@ private:
         // ghost_slots[r] is in id order, the order rank r sent them in: the refreshes
         // arrive in the same order
         m_state.send.assign(R, {});
-        m_stats.ghosts_sent = 0;
-        for (int r = 0; r < R; ++r) {
+        for (int r = 0; r < R; ++r)
             for (int32_t q : plan.send[r]) m_state.send[r].push_back(send_index[q]);
-            if (r != m_comm.rank()) m_stats.ghosts_sent += static_cast<int64_t>(plan.send[r].size());
-        }
+        m_stats.ghosts_sent = static_cast<int64_t>(plan.ghosts_sent());
         m_stats.refresh_bytes = m_stats.ghosts_sent * static_cast<int64_t>(sizeof(GhostUpdate<FS::kFriction>));
 
         std::vector<int32_t> identity(p.size());

@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "model/features.hpp"
 #include "scene/yaml_reader.hpp"
 
 namespace hopper {
