@@ -2,8 +2,8 @@
 #include <memory>
 #include <vector>
 
-#include "cuda/device_engine.hpp"
 #include "backends/backend_factory.hpp"
+#include "cuda/device_engine.hpp"
 #include "decomposition/decomposed_backend_of.hpp"
 
 namespace hopper {

@@ -17,10 +17,10 @@
 
 #include "core/bytes.hpp"
 #include "core/error.hpp"
+#include "cuda/warp_lanes.hpp"
 #include "model/features.hpp"
 #include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
-#include "cuda/warp_lanes.hpp"
 #include "state/padded_rows.hpp"
 #include "state/particle_record.hpp"
 

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "backends/backend_factory.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
-#include "backends/backend_factory.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_result.hpp"
 

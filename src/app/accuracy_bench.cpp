@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "backends/backend_factory.hpp"
 #include "core/error.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
-#include "backends/backend_factory.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_run.hpp"
 

@@ -6,13 +6,13 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "backends/backend_factory.hpp"
 #include "core/error.hpp"
+#include "decomposition/decomposed_backend.hpp"
 #include "io/checkpoint.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
 #include "sim/backend.hpp"
-#include "backends/backend_factory.hpp"
-#include "decomposition/decomposed_backend.hpp"
 #include "sim/replica_run.hpp"
 
 namespace hopper {

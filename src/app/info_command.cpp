@@ -4,11 +4,11 @@
 
 #include "app/commands.hpp"
 #include "model/features.hpp"
+#include "model/memory_estimate.hpp"
 #include "model/precision_check.hpp"
-#include "scene/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
 #include "scene/rough_floor.hpp"
-#include "model/memory_estimate.hpp"
+#include "scene/timestep_analysis.hpp"
 
 namespace hopper {
 

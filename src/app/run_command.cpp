@@ -7,16 +7,16 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "backends/backend_factory.hpp"
 #include "core/error.hpp"
+#include "decomposition/decomposed_backend.hpp"
+#include "decomposition/gather_state.hpp"
 #include "io/checkpoint.hpp"
 #include "io/discharge_curve.hpp"
 #include "io/results_file.hpp"
 #include "io/snapshot_writer.hpp"
 #include "model/precision_check.hpp"
 #include "scene/timestep_analysis.hpp"
-#include "backends/backend_factory.hpp"
-#include "decomposition/decomposed_backend.hpp"
-#include "decomposition/gather_state.hpp"
 #include "sim/progress.hpp"
 #include "sim/replica_run.hpp"
 

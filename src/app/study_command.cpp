@@ -10,13 +10,13 @@
 #include <tuple>
 
 #include "app/commands.hpp"
+#include "backends/backend_factory.hpp"
 #include "core/error.hpp"
 #include "io/pool_image_file.hpp"
 #include "io/study_file.hpp"
 #include "model/precision_check.hpp"
-#include "backends/backend_factory.hpp"
-#include "study/avalanche_mean.hpp"
 #include "sim/pool_key.hpp"
+#include "study/avalanche_mean.hpp"
 #include "study/study.hpp"
 #include "study/wall_time_budget.hpp"
 

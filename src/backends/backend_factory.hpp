@@ -3,11 +3,11 @@
 #include <memory>
 #include <string>
 
+#include "decomposition/decomposed_backend.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
-#include "decomposition/decomposed_backend.hpp"
 #include "sim/replica_pool.hpp"
 
 namespace hopper {

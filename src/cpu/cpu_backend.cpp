@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "state/contact_rows_builder.hpp"
 #include "cpu/force_loops.hpp"
 #include "physics/integration.hpp"
 #include "sim/backend.hpp"
+#include "state/contact_rows_builder.hpp"
 
 namespace hopper {
 

@@ -1,9 +1,9 @@
 #pragma once
 #include <memory>
 
+#include "decomposition/ownership_map.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
-#include "decomposition/ownership_map.hpp"
 #include "sim/backend.hpp"
 #include "sim/comm.hpp"
 

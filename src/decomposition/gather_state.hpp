@@ -1,6 +1,6 @@
 #pragma once
-#include "sim/comm.hpp"
 #include "sim/backend.hpp"
+#include "sim/comm.hpp"
 
 namespace hopper {
 

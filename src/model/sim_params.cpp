@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "scene/timestep_analysis.hpp"
 #include "scene/funnel_shape.hpp"
 #include "scene/rough_floor.hpp"
+#include "scene/timestep_analysis.hpp"
 
 namespace hopper {
 

@@ -10,12 +10,12 @@
 #include "core/error.hpp"
 #include "core/fnv1a.hpp"
 #include "io/pack_file.hpp"
-#include "scene/timestep_analysis.hpp"
 #include "physics/timestep.hpp"
 #include "scene/funnel_shape.hpp"
 #include "scene/initial_overlaps.hpp"
 #include "scene/rough_floor.hpp"
 #include "scene/scene.hpp"
+#include "scene/timestep_analysis.hpp"
 #include "scene/yaml_reader.hpp"
 
 namespace hopper {

@@ -9,9 +9,9 @@
 #include "sim/closed_energy_watchdog.hpp"
 #include "sim/comm.hpp"
 #include "sim/pool_image.hpp"
-#include "sim/stage_machine.hpp"
 #include "sim/pour.hpp"
 #include "sim/replica_result.hpp"
+#include "sim/stage_machine.hpp"
 
 namespace hopper {
 

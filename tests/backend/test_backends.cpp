@@ -11,11 +11,11 @@
 #include <optional>
 #include <string>
 
+#include "backend_fixture.hpp"
+#include "backends/backend_factory.hpp"
 #include "io/pool_image_file.hpp"
 #include "physics/particle_forces.hpp"
 #include "scene/rough_floor.hpp"
-#include "backend_fixture.hpp"
-#include "backends/backend_factory.hpp"
 #include "sim/replica_run.hpp"
 #include "study/study.hpp"
 #include "test_support.hpp"

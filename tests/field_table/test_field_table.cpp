@@ -7,9 +7,9 @@
 
 #include <filesystem>
 
-#include "io/checkpoint.hpp"
 #include "decomposition/decomposed_backend.hpp"
 #include "decomposition/gather_state.hpp"
+#include "io/checkpoint.hpp"
 #include "sim/pour.hpp"
 #include "state/particle_record.hpp"
 #include "tagged.hpp"

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <map>
 
-#include "core/bytes.hpp"
 #include "backends/backend_factory.hpp"
+#include "core/bytes.hpp"
 #include "decomposition/decomposed_backend.hpp"
 #include "sim/replica_run.hpp"
 #include "test_support.hpp"

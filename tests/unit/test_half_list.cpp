@@ -10,10 +10,10 @@
 #include <cstring>
 #include <random>
 
-#include "state/contact_rows_builder.hpp"
 #include "cpu/force_loops.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
+#include "state/contact_rows_builder.hpp"
 #include "test_support.hpp"
 
 using namespace hopper;

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "scene/timestep_analysis.hpp"
 #include "physics/timestep.hpp"
 #include "scene/scene.hpp"
+#include "scene/timestep_analysis.hpp"
 
 using namespace hopper;
 
