@@ -50,11 +50,22 @@ __global__ void build_rows(V d) {
     if (t >= d.total) return;
     const int cur = d.control->parity, nxt = 1 - cur;
     const CellGridSpec& g = d.grid;
+    const int64_t slot = t / d.n;
+    const int64_t P = d.total;
     if (d.key_sorted[t] % g.cells_per_slot == g.cells_per_slot - 1) {
-        d.count[nxt][t] = 0;
+        // parked. A slot whose replica has ended keeps its rows: its particles are all parked,
+        // so the stable sort left each where it was, and a shared pack that has settled waits
+        // there, contacts and histories, until the host stores it (another slot's rebuild
+        // must not drop them). A particle gone from a running slot has no row.
+        const int64_t o = d.idx_sorted[t];
+        const int32_t kept = d.status[slot].running ? 0 : d.count[cur][o];
+        for (int e = 0; e < kept; ++e) {
+            d.partner[nxt][e * P + t] = d.partner[cur][e * P + o];
+            if constexpr (FS::kFriction) d.history[nxt][e * P + t] = d.history[cur][e * P + o];
+        }
+        d.count[nxt][t] = kept;
         return;
     }
-    const int64_t slot = t / d.n;
     const Vec3 x = d.position[t];
     const Real ri = d.radius[t];
     const int cx = g.cx(x.x), cy = g.cy(x.y), cz = g.cz(x.z);
@@ -93,7 +104,6 @@ __global__ void build_rows(V d) {
         cand[b + 1] = v;
         cand_id[b + 1] = vid;
     }
-    const int64_t P = d.total;
     const int64_t o = d.idx_sorted[t];  // the particle's position before the reorder
     const int32_t old_count = d.count[cur][o];
     int32_t a = 0;
