@@ -11,22 +11,47 @@
 
 namespace hopper {
 
-/// compute_forces' scratch, kept between steps: per pair slot (ContactRows::pair_slot), the
-/// pair's contribution (zeros while it is open).
-struct PairScratch {
-    std::vector<PairContribution> pairs;
+/// The share of one pair that both of its rows read: the force on body a (b feels the
+/// opposite) and the torques on a and on b.
+struct PairShare {
+    Vec3 force_on_a;
+    Vec3 torque_on_a;
+    Vec3 torque_on_b;
 };
 
+/// compute_forces' scratch, kept between steps: per pair slot (ContactRows::pair_slot), the
+/// pair's share (zeros while it is open).
+struct PairScratch {
+    std::vector<PairShare> pairs;
+};
+
+/// The pair of entry k of body a's row (partner j > a) into its slot: computed from a's copy
+/// of the history, or from b's copy where a gets no forces here (glued, a ghost) and b does.
+/// Each copy a row uses is written; an open pair (separated, or a partner gone) stores zeros.
+template <class FS>
+HOPPER_FORCE_INLINE void pair_into_slot(const ForceParams& fp, const ParticleView& view, int64_t a,
+                                        int64_t j, bool a_gets, bool b_gets, Vec3* own, Vec3* mirror,
+                                        PairShare& out) {
+    // the history in a local: its two copies are stored from registers, and no 16-byte load
+    // reads back the three 8-byte stores of the one it was computed in
+    Vec3 h = a_gets ? *own : *mirror;
+    PairContribution c;
+    if (view.active[a] && view.active[j]) c = pair_contribution<FS>(fp, view, a, j, &h);
+    else h = Vec3{};  // a partner is gone: the contact is open
+    out = {c.force_on_a, c.torque_on_a, c.torque_on_b};
+    if (a_gets) *own = h;
+    if (b_gets) *mirror = h;
+}
+
 /// Contact, wall and gravity forces on every moving particle (a glued one needs none). With
-/// friction each pair is computed once, by its body a (the lower index) into its slot of the half list
-/// (ContactRows::pair_slot), and its history copied to the partner's row; then each particle
-/// sums gravity, its entries in partner order (each from its pair's slot) and its walls: the
-/// same contributions in the same order as particle_forces, so the same bits
-/// (docs/architecture.md "Deterministic"). An entry whose body a gets no forces here (glued,
-/// removed, a ghost) or has no slot, and every entry without friction, is computed in the
-/// second loop by its own row. Each loop
-/// iteration writes only its own particle's entries and slots and the mirrors of the pairs it
-/// owns: no atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
+/// friction each pair is computed once, into its slot of the half list (ContactRows::pair_slot),
+/// and its history written to the rows that use it; then each particle sums gravity, its
+/// entries in partner order (each from its pair's slot) and its walls: the same contributions
+/// in the same order as particle_forces, so the same bits (docs/architecture.md
+/// "Deterministic"). Without friction (or rows without a half list) every row computes its own
+/// entries. Each loop iteration writes only its own particle's sums, its own slots and the
+/// history copies of the pairs it owns: no atomics. With `owned`, only particles with
+/// owned[i] != 0 (not ghosts) get forces.
 template <class FS>
 void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
                     PairScratch& scratch, const uint8_t* owned = nullptr) {
@@ -35,74 +60,75 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
     const int64_t n = static_cast<int64_t>(p.size());
     // every CPU store is in id order (ParticleStore, LocalState), so index order is id order:
     // the view needs no ids, body a of a pair is its lower index, and a row sorted by partner
-    // lists the partners of lower index (i is b) first
+    // lists the partners of lower index (i is b) first, then its own pairs (i is a)
     const ParticleView view{p.position.data(), p.velocity.data(), kF ? p.omega.data() : nullptr,
                             p.radius.data(), p.mass.data(), p.active.data(), nullptr};
     const ForceParams fp = force_params(prm);
     // without friction a pair costs less than the traffic of sharing it: each row computes its own
-    const bool halved = FS::kFriction && rows.pair_slot.size() == rows.partner.size();
+    const bool halved = kF && rows.pair_slot.size() == rows.partner.size();
     const int32_t* partner = rows.partner.data();
-    const int32_t* slot = halved ? rows.pair_slot.data() : nullptr;
-    const int64_t* mirror = halved ? rows.mirror.data() : nullptr;
-    PairContribution* pairs = nullptr;
-    if (halved) {
-        scratch.pairs.resize(rows.pairs);
-        pairs = scratch.pairs.data();
-    }
     const auto gets_forces = [&](int64_t i) {
         return p.active[i] == kMovingParticle && (!owned || owned[i]);
     };
-    // the pairs whose body a gets forces, each into its slot
-    if (halved) {
-#pragma omp parallel for schedule(static)
-        for (int64_t i = 0; i < n; ++i) {
-            if (!gets_forces(i)) continue;
-            const int64_t end = rows.row_start[i + 1];
-            int64_t k = end;  // the first entry with a partner above i
-            while (k > rows.row_start[i] && partner[k - 1] > i) --k;
-            for (; k < end; ++k) {
-                const int64_t j = partner[k];
-                const int32_t at = slot[k];
-                Vec3* hist = kF ? &rows.history[k] : nullptr;
-                if (!p.active[j]) {  // the partner is gone: the contact is open
-                    if constexpr (kF) *hist = Vec3{};
-                    pairs[at] = PairContribution{};
-                    continue;
-                }
-                pairs[at] = pair_contribution<FS>(fp, view, i, j, hist);  // zeros when open
-                if constexpr (kF)  // the partner's copy of the history, where its row is used
-                    if (mirror[k] >= 0 && gets_forces(j)) rows.history[mirror[k]] = *hist;
-            }
-        }
-    }
-    // each particle's sum, in partner order
-#pragma omp parallel for schedule(static)
-    for (int64_t i = 0; i < n; ++i) {
-        if (!gets_forces(i)) continue;
-        ForceTorque out = weight<FS>(fp, view, i);
-        for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k) {
-            const int64_t j = partner[k];
-            const bool i_is_a = i < j;
-            if (halved && slot[k] >= 0 && (i_is_a || gets_forces(j))) {
-                const PairContribution& c = pairs[slot[k]];  // open: zeros, added as they are
-                accumulate<kF, S>(out, i_is_a ? c.force_on_a : -c.force_on_a,
-                                  i_is_a ? c.torque_on_a : c.torque_on_b);
-                continue;
-            }
-            // row_contribution's work on this row, written out: called through a RowView the
-            // frictionless loop, which takes this path for every entry, ran 7 % slower
-            Vec3* hist = kF ? &rows.history[k] : nullptr;
-            if (!p.active[j]) {
-                if constexpr (kF) *hist = Vec3{};
-                continue;
-            }
-            add<kF, S>(out, pair_contribution<FS>(fp, view, i_is_a ? i : j, i_is_a ? j : i, hist).on(i_is_a));
-        }
+    const auto walls_and_store = [&](int64_t i, ForceTorque out) {
         const WallHistoryView wall{kF ? &p.wall_history[i * kWallSlots] : nullptr, 1};
         for (int s = 0; s < kWallTerms; ++s)
             add<kF, S>(out, wall_term<FS>(fp, prm.funnel, baffle_closed, view, i, wall, s));
         p.force[i] = out.force;
         if constexpr (kF) p.torque[i] = out.torque;
+    };
+    if (!halved) {
+#pragma omp parallel for schedule(static)
+        for (int64_t i = 0; i < n; ++i) {
+            if (!gets_forces(i)) continue;
+            const RowView row{partner, kF ? rows.history.data() : nullptr, rows.row_start[i], 1,
+                              static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
+            ForceTorque out = weight<FS>(fp, view, i);
+            for (int32_t e = 0; e < row.count; ++e) add<kF, S>(out, row_contribution<FS>(fp, view, i, row, e));
+            walls_and_store(i, out);
+        }
+        return;
+    }
+    if constexpr (kF) {
+        scratch.pairs.resize(rows.pairs);
+        PairShare* pairs = scratch.pairs.data();
+        const int64_t* first_pair = rows.first_pair.data();
+        const int64_t* mirror = rows.mirror.data();
+        Vec3* history = rows.history.data();
+        // the pairs that a row here uses, each into its slot; a's own pairs are its last
+        // entries, in slot order
+#pragma omp parallel for schedule(static)
+        for (int64_t i = 0; i < n; ++i) {
+            const int64_t own = first_pair[i + 1] - first_pair[i];
+            const int64_t first = rows.row_start[i + 1] - own;
+            const bool a_gets = gets_forces(i);
+            for (int64_t e = 0; e < own; ++e) {
+                const int64_t k = first + e, j = partner[k];
+                const bool b_gets = gets_forces(j);
+                if (a_gets || b_gets)
+                    pair_into_slot<FS>(fp, view, i, j, a_gets, b_gets, &history[k], &history[mirror[k]],
+                                       pairs[first_pair[i] + e]);
+            }
+        }
+        // each particle's sum in partner order: the pairs it is body b of (the opposite force,
+        // b's torque; x - y and x + (-y) round alike), then its own
+        const int32_t* slot = rows.pair_slot.data();
+#pragma omp parallel for schedule(static)
+        for (int64_t i = 0; i < n; ++i) {
+            if (!gets_forces(i)) continue;
+            ForceTorque out = weight<FS>(fp, view, i);
+            const int64_t own = first_pair[i + 1] - first_pair[i];
+            const int64_t first = rows.row_start[i + 1] - own;
+            for (int64_t k = rows.row_start[i]; k < first; ++k) {
+                const PairShare& c = pairs[slot[k]];
+                accumulate<kF, S>(out, -c.force_on_a, c.torque_on_b);
+            }
+            for (int64_t e = 0; e < own; ++e) {
+                const PairShare& c = pairs[first_pair[i] + e];
+                accumulate<kF, S>(out, c.force_on_a, c.torque_on_a);
+            }
+            walls_and_store(i, out);
+        }
     }
 }
 

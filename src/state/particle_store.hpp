@@ -44,9 +44,11 @@ struct ContactRows {
     /// it empty, and every row then computes its own entries. mirror[k]: the pair's entry in
     /// the partner's row (-1: none); pair_slot[k]: the pair's slot in the list of pairs,
     /// numbered in row order of their body a (the lower index), or -1 where the partner has no
-    /// mirror.
+    /// mirror. first_pair[i]: the slot of row i's first own pair (those are its last entries,
+    /// in slot order), size N + 1. Either every entry has a mirror and a slot, or these are empty.
     std::vector<int64_t> mirror;
     std::vector<int32_t> pair_slot;
+    std::vector<int64_t> first_pair;
     int64_t pairs = 0;  ///< slots in use
 
     std::size_t rows() const { return row_start.size() - 1; }
@@ -57,6 +59,7 @@ struct ContactRows {
         history.clear();
         mirror.clear();
         pair_slot.clear();
+        first_pair.clear();
         pairs = 0;
     }
 };
