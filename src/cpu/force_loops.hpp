@@ -43,6 +43,19 @@ HOPPER_FORCE_INLINE void pair_into_slot(const ForceParams& fp, const ParticleVie
     if (b_gets) *mirror = h;
 }
 
+/// Adds particle i's wall terms to its sum of gravity and contacts, and stores the result.
+template <class FS>
+HOPPER_FORCE_INLINE void add_walls_and_store(const ForceParams& fp, const FunnelGeometry& g, bool baffle_closed,
+                                             const ParticleView& view, ParticleStore& p, int64_t i,
+                                             ForceTorque& out) {
+    constexpr bool kF = FS::kFriction;
+    const WallHistoryView wall{kF ? &p.wall_history[i * kWallSlots] : nullptr, 1};
+    for (int s = 0; s < kWallTerms; ++s)
+        add<kF, typename FS::StateReal>(out, wall_term<FS>(fp, g, baffle_closed, view, i, wall, s));
+    p.force[i] = out.force;
+    if constexpr (kF) p.torque[i] = out.torque;
+}
+
 /// Contact, wall and gravity forces on every moving particle (a glued one needs none). With
 /// friction each pair is computed once, into its slot of the half list (ContactRows::pair_slot),
 /// and its history written to the rows that use it; then each particle sums gravity, its
@@ -70,13 +83,6 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
     const auto gets_forces = [&](int64_t i) {
         return p.active[i] == kMovingParticle && (!owned || owned[i]);
     };
-    const auto walls_and_store = [&](int64_t i, ForceTorque out) {
-        const WallHistoryView wall{kF ? &p.wall_history[i * kWallSlots] : nullptr, 1};
-        for (int s = 0; s < kWallTerms; ++s)
-            add<kF, S>(out, wall_term<FS>(fp, prm.funnel, baffle_closed, view, i, wall, s));
-        p.force[i] = out.force;
-        if constexpr (kF) p.torque[i] = out.torque;
-    };
     if (!halved) {
 #pragma omp parallel for schedule(static)
         for (int64_t i = 0; i < n; ++i) {
@@ -85,7 +91,7 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
                               static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
             ForceTorque out = weight<FS>(fp, view, i);
             for (int32_t e = 0; e < row.count; ++e) add<kF, S>(out, row_contribution<FS>(fp, view, i, row, e));
-            walls_and_store(i, out);
+            add_walls_and_store<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
         }
         return;
     }
@@ -127,7 +133,7 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
                 const PairShare& c = pairs[first_pair[i] + e];
                 accumulate<kF, S>(out, c.force_on_a, c.torque_on_a);
             }
-            walls_and_store(i, out);
+            add_walls_and_store<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
         }
     }
 }
