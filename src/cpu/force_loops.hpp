@@ -50,6 +50,8 @@ HOPPER_FORCE_INLINE void add_walls_and_store(const ForceParams& fp, const Funnel
                                              ForceTorque& out) {
     constexpr bool kF = FS::kFriction;
     const WallHistoryView wall{kF ? &p.wall_history[i * kWallSlots] : nullptr, 1};
+    // unrolled, each term is its own wall's code: no branching on s, the sum kept in registers
+#pragma GCC unroll 4
     for (int s = 0; s < kWallTerms; ++s)
         add<kF, typename FS::StateReal>(out, wall_term<FS>(fp, g, baffle_closed, view, i, wall, s));
     p.force[i] = out.force;
