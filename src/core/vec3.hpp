@@ -59,6 +59,11 @@ template <class T>
 HOPPER_HD inline Vec3T<T> cross(Vec3T<T> a, Vec3T<T> b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
+/// a if c, else b, component by component (c a bool, or a LaneMask for Vec3T<Lanes>).
+template <class M, class T>
+HOPPER_HD inline Vec3T<T> select(M c, Vec3T<T> a, Vec3T<T> b) {
+    return {select(c, a.x, b.x), select(c, a.y, b.y), select(c, a.z, b.z)};
+}
 template <class T>
 HOPPER_HD inline T norm2(Vec3T<T> a) { return dot(a, a); }
 template <class T>

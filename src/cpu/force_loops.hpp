@@ -1,7 +1,11 @@
 #pragma once
+#include <omp.h>
+
 #include <algorithm>
+#include <type_traits>
 #include <vector>
 
+#include "cpu/pair_lanes.hpp"
 #include "model/sim_params.hpp"
 #include "physics/integration.hpp"
 #include "physics/particle_forces.hpp"
@@ -11,18 +15,11 @@
 
 namespace hopper {
 
-/// The share of one pair that both of its rows read: the force on body a (b feels the
-/// opposite) and the torques on a and on b.
-struct PairShare {
-    Vec3 force_on_a;
-    Vec3 torque_on_a;
-    Vec3 torque_on_b;
-};
-
 /// compute_forces' scratch, kept between steps: per pair slot (ContactRows::pair_slot), the
-/// pair's share (zeros while it is open).
+/// pair's share (zeros while it is open); per thread, its touching pairs waiting for lanes.
 struct PairScratch {
     std::vector<PairShare> pairs;
+    std::vector<std::vector<PendingPair>> pending;
 };
 
 /// The pair of entry k of body a's row (partner j > a) into its slot: computed from a's copy
@@ -104,18 +101,30 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
         const int64_t* mirror = rows.mirror.data();
         Vec3* history = rows.history.data();
         // the pairs that a row here uses, each into its slot; a's own pairs are its last
-        // entries, in slot order
+        // entries, in slot order. In double, the touching ones are queued per thread and
+        // evaluated kLanes at a time (pair_lanes.hpp), the open ones get their zeros at once.
+        constexpr bool kInLanes = std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>;
+        if constexpr (kInLanes) {
+            scratch.pending.resize(omp_get_max_threads());
+            const PairTargets to{history, mirror, rows.row_start.data(), first_pair, pairs, p.active.data(), owned};
+#pragma omp parallel
+            {
+                const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
+                pairs_in_lanes(fp, view, rows, to, n * t / threads, n * (t + 1) / threads, scratch.pending[t]);
+            }
+        } else {
 #pragma omp parallel for schedule(static)
-        for (int64_t i = 0; i < n; ++i) {
-            const int64_t own = first_pair[i + 1] - first_pair[i];
-            const int64_t first = rows.row_start[i + 1] - own;
-            const bool a_gets = gets_forces(i);
-            for (int64_t e = 0; e < own; ++e) {
-                const int64_t k = first + e, j = partner[k];
-                const bool b_gets = gets_forces(j);
-                if (a_gets || b_gets)
-                    pair_into_slot<FS>(fp, view, i, j, a_gets, b_gets, &history[k], &history[mirror[k]],
-                                       pairs[first_pair[i] + e]);
+            for (int64_t i = 0; i < n; ++i) {
+                const int64_t own = first_pair[i + 1] - first_pair[i];
+                const int64_t first = rows.row_start[i + 1] - own;
+                const bool a_gets = gets_forces(i);
+                for (int64_t e = 0; e < own; ++e) {
+                    const int64_t k = first + e, j = partner[k];
+                    const bool b_gets = gets_forces(j);
+                    if (a_gets || b_gets)
+                        pair_into_slot<FS>(fp, view, i, j, a_gets, b_gets, &history[k], &history[mirror[k]],
+                                           pairs[first_pair[i] + e]);
+                }
             }
         }
         // each particle's sum in partner order: the pairs it is body b of (the opposite force,

@@ -42,27 +42,28 @@ struct ContactForce {
 /// overlap, vr = v_a - v_b, arm_omega = c_a w_a + c_b w_b with lever arms c = R - dn/2.
 /// The force on a is F_n n + F_t. With kFriction false the tangential part and the history
 /// are absent (xi is not touched and may be null). Everything is computed in T; the stored
-/// history xi is double and holds T values (precision modes, docs/architecture.md).
-template <bool kFriction, class T = Real>
+/// history xi is in H (double, holding T values: precision modes, docs/architecture.md; or
+/// Lanes, one contact per lane).
+template <bool kFriction, class T = Real, class H = Real>
 HOPPER_HD HOPPER_FORCE_INLINE ContactForce<T> hertz_mindlin(const PairMaterial& m, Scalar<T> r_star,
                                                Scalar<T> m_star, Vec3T<T> n, Scalar<T> dn,
-                                               Vec3T<T> vr, Vec3T<T> arm_omega, Vec3* xi,
+                                               Vec3T<T> vr, Vec3T<T> arm_omega, Vec3T<Scalar<H>>* xi,
                                                Scalar<T> dt) {
     const HertzStiffness<T> k = hertz_stiffness<T>(m, r_star, dn);
     const T vn = dot(vr, n);
     ContactForce<T> out;
     out.normal = k.k_n * dn - hertz_damping<T>(m, k.s_n, m_star) * vn;
-    if (m.clamp_tensile && out.normal < 0) out.normal = 0;
+    if (m.clamp_tensile) out.normal = select(out.normal < 0, T(0), out.normal);
     if constexpr (kFriction) {
         const Vec3T<T> vt = vr - vn * n - cross(arm_omega, n);
         Vec3T<T> h = rotate_history_into_plane(vec_cast<T>(*xi), n);
         h += dt * vt;
         const T gamma_t = hertz_damping<T>(m, k.k_t, m_star);
         Vec3T<T> ft = (-k.k_t) * h - gamma_t * vt;
-        const T cap = static_cast<T>(m.mu) * (out.normal > 0 ? out.normal : T(0));
+        const T cap = static_cast<T>(m.mu) * select(out.normal > 0, out.normal, T(0));
         if (m.cap_spring_only) coulomb_cap_spring(ft, h, cap, k.k_t);
         else coulomb_cap(ft, h, cap, k.k_t, gamma_t, vt);
-        *xi = vec_cast<Real>(h);
+        *xi = vec_cast<H>(h);
         out.tangential = ft;
     }
     return out;

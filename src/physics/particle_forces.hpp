@@ -132,6 +132,50 @@ struct PairContribution {
     }
 };
 
+/// What a touching pair's contact reads of its two bodies a and b, in scalar S (a double, or
+/// Lanes with one pair per lane); M says per body whether it is glued (bool, or a LaneMask).
+template <class S, class M = bool>
+struct PairBodies {
+    Vec3T<S> d;  ///< x_a - x_b
+    S dist2;     ///< |d|^2, below (R_a + R_b)^2
+    S ra, rb, ma, mb;
+    M fixed_a, fixed_b;
+    Vec3T<S> va, vb, wa, wb;  ///< velocities and spins (spins unread without friction)
+};
+
+/// The force on a and the torques on a and on b of one touching pair, in scalar F.
+template <class F>
+struct PairForce {
+    Vec3T<F> force_on_a, torque_on_a, torque_on_b;
+};
+
+/// The contact of a touching pair (docs/model.md §1-§4) with its tangential history `hist`
+/// (in H; null without friction): the geometry in S, the contact force in F.
+template <bool kF, class S, class F, class M, class H>
+HOPPER_HD HOPPER_FORCE_INLINE PairForce<F> touching_pair(const ForceParams& prm, const PairBodies<S, M>& p,
+                                                         Vec3T<Scalar<H>>* hist) {
+    const S dist = hd::sqrt(p.dist2);
+    const Vec3T<S> nrm = (1 / dist) * p.d;
+    const S sum_r = p.ra + p.rb;
+    const S dn = sum_r - dist;
+    const S ca = p.ra - dn / 2, cb = p.rb - dn / 2;
+    const S r_star = p.ra * p.rb / sum_r;
+    // a glued partner has infinite mass: m* is the moving body's own (as for a wall)
+    const S m_star = select(p.fixed_b, p.ma, select(p.fixed_a, p.mb, p.ma * p.mb / (p.ma + p.mb)));
+    const Vec3T<S> arm_omega = kF ? ca * p.wa + cb * p.wb : Vec3T<S>{};
+    const Vec3T<F> n = vec_cast<F>(nrm);
+    const ContactForce<F> cf = hertz_mindlin<kF, F, H>(prm.particle_particle, F(r_star), F(m_star), n, F(dn),
+                                                       vec_cast<F>(p.va - p.vb), vec_cast<F>(arm_omega), hist,
+                                                       F(prm.dt));
+    PairForce<F> out;
+    out.force_on_a = cf.normal * n + cf.tangential;
+    if constexpr (kF) {
+        out.torque_on_a = contact_torque<F>(F(ca), n, cf.tangential);
+        out.torque_on_b = contact_torque<F>(F(cb), n, cf.tangential);
+    }
+    return out;
+}
+
 /// The contact of the pair of particles a < b (by id, both active) with its tangential history
 /// `hist` (null without friction). The history of a separated pair is
 /// reset. The overlap and the pair's geometry are in FS::StateReal, the contact force in
@@ -143,33 +187,30 @@ HOPPER_HD HOPPER_FORCE_INLINE PairContribution pair_contribution(const ForcePara
     using S = typename FS::StateReal;
     using F = typename FS::ForceReal;
     PairContribution out;
-    const S ra = S(p.radius[a]), rb = S(p.radius[b]), ma = S(p.mass[a]), mb = S(p.mass[b]);
-    const Vec3T<S> d = vec_cast<S>(p.x[a]) - vec_cast<S>(p.x[b]);
-    const S sum_r = ra + rb;
-    const S dist2 = norm2(d);
-    if (dist2 >= sum_r * sum_r) {
+    PairBodies<S> bodies;
+    bodies.ra = S(p.radius[a]);
+    bodies.rb = S(p.radius[b]);
+    bodies.d = vec_cast<S>(p.x[a]) - vec_cast<S>(p.x[b]);
+    const S sum_r = bodies.ra + bodies.rb;
+    bodies.dist2 = norm2(bodies.d);
+    if (bodies.dist2 >= sum_r * sum_r) {
         if constexpr (kF) *hist = Vec3{};  // separated: history resets
         return out;
     }
-    const S dist = hd::sqrt(dist2);
-    const Vec3T<S> nrm = (1 / dist) * d;
-    const S dn = sum_r - dist;
-    const S ca = ra - dn / 2, cb = rb - dn / 2;
-    const S r_star = ra * rb / sum_r;
-    // a glued partner has infinite mass: m* is the moving body's own (as for a wall)
-    const bool fixed_a = p.active[a] == kFixedParticle, fixed_b = p.active[b] == kFixedParticle;
-    const S m_star = fixed_b ? ma : fixed_a ? mb : ma * mb / (ma + mb);
-    const Vec3T<S> arm_omega =
-        kF ? ca * vec_cast<S>(p.omega[a]) + cb * vec_cast<S>(p.omega[b]) : Vec3T<S>{};
-    const Vec3T<F> n = vec_cast<F>(nrm);
-    const ContactForce<F> cf = hertz_mindlin<kF, F>(
-        prm.particle_particle, F(r_star), F(m_star), n, F(dn),
-        vec_cast<F>(vec_cast<S>(p.v[a]) - vec_cast<S>(p.v[b])), vec_cast<F>(arm_omega), hist, F(prm.dt));
-    out.force_on_a = vec_cast<Real>(cf.normal * n + cf.tangential);
+    bodies.ma = S(p.mass[a]);
+    bodies.mb = S(p.mass[b]);
+    bodies.fixed_a = p.active[a] == kFixedParticle;
+    bodies.fixed_b = p.active[b] == kFixedParticle;
+    bodies.va = vec_cast<S>(p.v[a]);
+    bodies.vb = vec_cast<S>(p.v[b]);
     if constexpr (kF) {
-        out.torque_on_a = vec_cast<Real>(contact_torque<F>(F(ca), n, cf.tangential));
-        out.torque_on_b = vec_cast<Real>(contact_torque<F>(F(cb), n, cf.tangential));
+        bodies.wa = vec_cast<S>(p.omega[a]);
+        bodies.wb = vec_cast<S>(p.omega[b]);
     }
+    const PairForce<F> f = touching_pair<kF, S, F, bool, Real>(prm, bodies, hist);
+    out.force_on_a = vec_cast<Real>(f.force_on_a);
+    out.torque_on_a = vec_cast<Real>(f.torque_on_a);
+    out.torque_on_b = vec_cast<Real>(f.torque_on_b);
     out.touching = true;
     return out;
 }

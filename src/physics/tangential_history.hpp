@@ -11,11 +11,11 @@ namespace hopper {
 template <class T = Real>
 HOPPER_HD HOPPER_FORCE_INLINE Vec3T<T> rotate_history_into_plane(Vec3T<T> xi, Vec3T<T> n) {
     const T len2 = norm2(xi);
-    if (len2 == 0) return xi;
     const Vec3T<T> projected = xi - dot(xi, n) * n;
     const T plen2 = norm2(projected);
-    if (plen2 == 0) return Vec3T<T>{};  // xi was parallel to n: no tangential direction survives
-    return hd::sqrt(len2 / plen2) * projected;
+    // xi = 0 stays as it is; xi parallel to n leaves no tangential direction (0/0 is discarded)
+    const Vec3T<T> rescaled = hd::sqrt(len2 / plen2) * projected;
+    return select(len2 == T(0), xi, select(plen2 == T(0), Vec3T<T>{}, rescaled));
 }
 
 /// Coulomb cap of the total tangential force (docs/model.md §4, step 3, the total cap):
@@ -25,14 +25,14 @@ template <class T>
 HOPPER_HD HOPPER_FORCE_INLINE void coulomb_cap(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt,
                                   Scalar<T> gamma_t, Vec3T<T> vt) {
     const T ft2 = norm2(ft);
-    if (ft2 <= cap * cap) return;
-    if (cap <= 0) {
-        ft = Vec3T<T>{};
-        xi = (-gamma_t / kt) * vt;
-        return;
-    }
-    ft = (cap / hd::sqrt(ft2)) * ft;
-    xi = (T(-1) / kt) * (ft + gamma_t * vt);
+    const auto slides = !(ft2 <= cap * cap);
+    if (!any(slides)) return;
+    const auto no_cap = cap <= T(0);
+    const Vec3T<T> ft_capped = select(no_cap, Vec3T<T>{}, (cap / hd::sqrt(ft2)) * ft);
+    const Vec3T<T> xi_capped =
+        select(no_cap, (-gamma_t / kt) * vt, (T(-1) / kt) * (ft_capped + gamma_t * vt));
+    ft = select(slides, ft_capped, ft);
+    xi = select(slides, xi_capped, xi);
 }
 
 /// Coulomb cap on the spring part only (docs/model.md §4, spring cap, the LIGGGHTS convention): while
@@ -43,15 +43,12 @@ template <class T>
 HOPPER_HD HOPPER_FORCE_INLINE void coulomb_cap_spring(Vec3T<T>& ft, Vec3T<T>& xi, Scalar<T> cap, Scalar<T> kt) {
     const Vec3T<T> spring = (-kt) * xi;
     const T spring2 = norm2(spring);
-    if (spring2 <= cap * cap) return;
-    if (cap <= 0) {
-        ft = Vec3T<T>{};
-        xi = Vec3T<T>{};
-        return;
-    }
+    const auto slides = !(spring2 <= cap * cap);
+    if (!any(slides)) return;
+    const auto no_cap = cap <= T(0);
     const T scale = cap / hd::sqrt(spring2);
-    xi = scale * xi;
-    ft = scale * spring;
+    ft = select(slides, select(no_cap, Vec3T<T>{}, scale * spring), ft);
+    xi = select(slides, select(no_cap, Vec3T<T>{}, scale * xi), xi);
 }
 
 }  // namespace hopper
