@@ -32,10 +32,10 @@ HOPPER_FORCE_INLINE void pair_into_slot(const ForceParams& fp, const ParticleVie
     // the history in a local: its two copies are stored from registers, and no 16-byte load
     // reads back the three 8-byte stores of the one it was computed in
     Vec3 h = a_gets ? *own : *mirror;
-    PairContribution c;
-    if (view.active[a] && view.active[j]) c = pair_contribution<FS>(fp, view, a, j, &h);
+    PairForce<typename FS::ForceReal> f;  // zeros while open
+    if (view.active[a] && view.active[j]) pair_force<FS>(fp, view, a, j, &h, f);
     else h = Vec3{};  // a partner is gone: the contact is open
-    out = {c.force_on_a, c.torque_on_a, c.torque_on_b};
+    out = {vec_cast<Real>(f.force_on_a), vec_cast<Real>(f.n_cross_ft), Real(f.arm_a), Real(f.arm_b)};
     if (a_gets) *own = h;
     if (b_gets) *mirror = h;
 }
@@ -136,13 +136,18 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
             ForceTorque out = weight<FS>(fp, view, i);
             const int64_t own = first_pair[i + 1] - first_pair[i];
             const int64_t first = rows.row_start[i + 1] - own;
+            // a torque is its factors' product in the force scalar, as touching_pair's
+            const auto torque = [](Real arm, const Vec3& n_cross_ft) {
+                using F = typename FS::ForceReal;
+                return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
+            };
             for (int64_t k = rows.row_start[i]; k < first; ++k) {
                 const PairShare& c = pairs[slot[k]];
-                accumulate<kF, S>(out, -c.force_on_a, c.torque_on_b);
+                accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
             }
             for (int64_t e = 0; e < own; ++e) {
                 const PairShare& c = pairs[first_pair[i] + e];
-                accumulate<kF, S>(out, c.force_on_a, c.torque_on_a);
+                accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
             }
             add_walls_and_store<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
         }

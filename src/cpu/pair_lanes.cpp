@@ -52,7 +52,7 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
     const PairForce<Lanes> f = touching_pair<true, Lanes, Lanes, LaneMask, Lanes>(fp, p, &hist);
     for (int l = 0; l < count; ++l) {
         const auto get = [l](const Vec3T<Lanes>& v) { return Vec3{v.x[l], v.y[l], v.z[l]}; };
-        to.pairs[to.slot(q[l].a, q[l].own)] = {get(f.force_on_a), get(f.torque_on_a), get(f.torque_on_b)};
+        to.pairs[to.slot(q[l].a, q[l].own)] = {get(f.force_on_a), get(f.n_cross_ft), f.arm_a[l], f.arm_b[l]};
         if (to.gets_forces(q[l].a)) to.history[q[l].own] = get(hist);
         if (to.gets_forces(q[l].b)) to.history[to.mirror[q[l].own]] = get(hist);
     }

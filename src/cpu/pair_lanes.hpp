@@ -8,12 +8,13 @@
 
 namespace hopper {
 
-/// The share of one pair that both of its rows read: the force on body a (b feels the
-/// opposite) and the torques on a and on b.
-struct PairShare {
+/// The share of one pair that both of its rows read, one cache line: the force on body a (b
+/// feels the opposite) and the torques' factors (PairForce): body k's torque is
+/// arm_k * (n x F_t), multiplied in the force scalar by the row that reads it.
+struct alignas(64) PairShare {
     Vec3 force_on_a;
-    Vec3 torque_on_a;
-    Vec3 torque_on_b;
+    Vec3 n_cross_ft;
+    Real arm_a = 0, arm_b = 0;
 };
 
 /// A touching pair waiting for its lane: bodies a < b, the entry of b in a's row and the

@@ -143,10 +143,16 @@ struct PairBodies {
     Vec3T<S> va, vb, wa, wb;  ///< velocities and spins (spins unread without friction)
 };
 
-/// The force on a and the torques on a and on b of one touching pair, in scalar F.
+/// The force on a of one touching pair and its torques on a and on b, in scalar F, the torques
+/// kept as contact_torque's two factors: body k's is arm_k * (n x F_t), arm_k = -c_k.
 template <class F>
 struct PairForce {
-    Vec3T<F> force_on_a, torque_on_a, torque_on_b;
+    Vec3T<F> force_on_a;
+    Vec3T<F> n_cross_ft;
+    F arm_a = 0, arm_b = 0;
+
+    HOPPER_HD Vec3T<F> torque_on_a() const { return arm_a * n_cross_ft; }
+    HOPPER_HD Vec3T<F> torque_on_b() const { return arm_b * n_cross_ft; }
 };
 
 /// The contact of a touching pair (docs/model.md §1-§4) with its tangential history `hist`
@@ -170,23 +176,24 @@ HOPPER_HD HOPPER_FORCE_INLINE PairForce<F> touching_pair(const ForceParams& prm,
     PairForce<F> out;
     out.force_on_a = cf.normal * n + cf.tangential;
     if constexpr (kF) {
-        out.torque_on_a = contact_torque<F>(F(ca), n, cf.tangential);
-        out.torque_on_b = contact_torque<F>(F(cb), n, cf.tangential);
+        // contact_torque's product, (-c) * (n x F_t), in two factors shared by a and b
+        out.n_cross_ft = cross(n, cf.tangential);
+        out.arm_a = -F(ca);
+        out.arm_b = -F(cb);
     }
     return out;
 }
 
 /// The contact of the pair of particles a < b (by id, both active) with its tangential history
-/// `hist` (null without friction). The history of a separated pair is
-/// reset. The overlap and the pair's geometry are in FS::StateReal, the contact force in
+/// `hist` (null without friction) into `out`; false, and the history reset, where they are
+/// apart. The overlap and the pair's geometry are in FS::StateReal, the contact force in
 /// FS::ForceReal (docs/architecture.md "Precision modes").
 template <class FS>
-HOPPER_HD HOPPER_FORCE_INLINE PairContribution pair_contribution(const ForceParams& prm, const ParticleView& p,
-                                                    int64_t a, int64_t b, Vec3* hist) {
+HOPPER_HD HOPPER_FORCE_INLINE bool pair_force(const ForceParams& prm, const ParticleView& p, int64_t a, int64_t b,
+                                              Vec3* hist, PairForce<typename FS::ForceReal>& out) {
     constexpr bool kF = FS::kFriction;
     using S = typename FS::StateReal;
     using F = typename FS::ForceReal;
-    PairContribution out;
     PairBodies<S> bodies;
     bodies.ra = S(p.radius[a]);
     bodies.rb = S(p.radius[b]);
@@ -195,7 +202,7 @@ HOPPER_HD HOPPER_FORCE_INLINE PairContribution pair_contribution(const ForcePara
     bodies.dist2 = norm2(bodies.d);
     if (bodies.dist2 >= sum_r * sum_r) {
         if constexpr (kF) *hist = Vec3{};  // separated: history resets
-        return out;
+        return false;
     }
     bodies.ma = S(p.mass[a]);
     bodies.mb = S(p.mass[b]);
@@ -207,10 +214,21 @@ HOPPER_HD HOPPER_FORCE_INLINE PairContribution pair_contribution(const ForcePara
         bodies.wa = vec_cast<S>(p.omega[a]);
         bodies.wb = vec_cast<S>(p.omega[b]);
     }
-    const PairForce<F> f = touching_pair<kF, S, F, bool, Real>(prm, bodies, hist);
+    out = touching_pair<kF, S, F, bool, Real>(prm, bodies, hist);
+    return true;
+}
+
+/// pair_force's result as the force on a and the torques on a and on b (zeros and not touching
+/// where they are apart).
+template <class FS>
+HOPPER_HD HOPPER_FORCE_INLINE PairContribution pair_contribution(const ForceParams& prm, const ParticleView& p,
+                                                    int64_t a, int64_t b, Vec3* hist) {
+    PairContribution out;
+    PairForce<typename FS::ForceReal> f;
+    if (!pair_force<FS>(prm, p, a, b, hist, f)) return out;
     out.force_on_a = vec_cast<Real>(f.force_on_a);
-    out.torque_on_a = vec_cast<Real>(f.torque_on_a);
-    out.torque_on_b = vec_cast<Real>(f.torque_on_b);
+    out.torque_on_a = vec_cast<Real>(f.torque_on_a());
+    out.torque_on_b = vec_cast<Real>(f.torque_on_b());
     out.touching = true;
     return out;
 }
