@@ -67,6 +67,8 @@ void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const Conta
     const int32_t* const partner = rows.partner.data();
     const int64_t* const mirror = to.mirror;
     const uint8_t* const active = view.active;
+    const Vec3* const x = view.x;
+    const Real* const radius = view.radius;
     Vec3* const history = to.history;
     int64_t queued = 0;
     for (int64_t i = begin; i < end; ++i) {
@@ -75,11 +77,13 @@ void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const Conta
         PendingPair* const pending = queue.data();
         PairShare* share = to.pairs + to.first_pair[i];
         const bool a_gets = to.gets_forces(i), a_active = active[i] != 0;
+        const Vec3 xi = x[i];
+        const Real ri = radius[i];
         for (int64_t k = row_start[i + 1] - own; k < row_start[i + 1]; ++k, ++share) {
             const int64_t j = partner[k], k_mirror = mirror[k];
             const bool b_gets = to.gets_forces(j);
             if (!a_gets && !b_gets) continue;
-            const bool touches = a_active & (active[j] != 0) & pair_touches(view, i, j);
+            const bool touches = a_active & (active[j] != 0) & spheres_touch(xi, ri, x[j], radius[j]);
             pending[queued] = {static_cast<int32_t>(i), static_cast<int32_t>(j), k, history[a_gets ? k : k_mirror]};
             queued += touches;
             *share = PairShare{};
@@ -89,7 +93,7 @@ void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const Conta
         if (queued < kLanes) continue;
         int64_t q = 0;
         for (; q + kLanes <= queued; q += kLanes) evaluate_pairs_in_lanes(fp, view, pending + q, kLanes, to);
-        std::copy(pending + q, pending + queued, pending);
+        for (int64_t r = q; r < queued; ++r) pending[r - q] = pending[r];  // fewer than kLanes
         queued -= q;
     }
     if (queued > 0) evaluate_pairs_in_lanes(fp, view, queue.data(), static_cast<int>(queued), to);

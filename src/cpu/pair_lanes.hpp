@@ -42,10 +42,10 @@ struct PairTargets {
     int64_t slot(int64_t a, int64_t own) const { return own - row_start[a + 1] + first_pair[a + 1]; }
 };
 
-/// Whether bodies a < b touch: the test of pair_contribution, in its arithmetic.
-inline bool pair_touches(const ParticleView& view, int64_t a, int64_t b) {
-    const Real sum_r = view.radius[a] + view.radius[b];
-    return !(norm2(view.x[a] - view.x[b]) >= sum_r * sum_r);
+/// Whether spheres at xa and xb of radii ra and rb touch: pair_force's test, in its arithmetic.
+inline bool spheres_touch(const Vec3& xa, Real ra, const Vec3& xb, Real rb) {
+    const Real sum_r = ra + rb;
+    return !(norm2(xa - xb) >= sum_r * sum_r);
 }
 
 /// The pairs of rows [begin, end) (each in its body a's row, ContactRows::first_pair): every
