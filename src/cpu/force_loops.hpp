@@ -20,6 +20,7 @@ namespace hopper {
 struct PairScratch {
     std::vector<PairShare> pairs;
     std::vector<std::vector<PendingPair>> pending;
+    std::vector<uint8_t> gets;  ///< per particle, whether it gets forces (PairTargets::gets)
 };
 
 /// The pair of entry k of body a's row (partner j > a) into its slot: computed from a's copy
@@ -106,7 +107,11 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
         constexpr bool kInLanes = std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>;
         if constexpr (kInLanes) {
             scratch.pending.resize(omp_get_max_threads());
-            const PairTargets to{history, mirror, rows.row_start.data(), first_pair, pairs, p.active.data(), owned};
+            scratch.gets.resize(n);
+            uint8_t* gets = scratch.gets.data();
+#pragma omp parallel for schedule(static)
+            for (int64_t i = 0; i < n; ++i) gets[i] = gets_forces(i);
+            const PairTargets to{history, mirror, rows.row_start.data(), first_pair, pairs, gets};
 #pragma omp parallel
             {
                 const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();

@@ -72,16 +72,16 @@ void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const Conta
     Vec3* const history = to.history;
     int64_t queued = 0;
     for (int64_t i = begin; i < end; ++i) {
-        const int64_t own = to.first_pair[i + 1] - to.first_pair[i];
+        const int64_t own = to.first_pair[i + 1] - to.first_pair[i], row_end = row_start[i + 1];
         if (static_cast<int64_t>(queue.size()) < queued + own) queue.resize(queued + own + kLanes);
         PendingPair* const pending = queue.data();
         PairShare* share = to.pairs + to.first_pair[i];
         const bool a_gets = to.gets_forces(i), a_active = active[i] != 0;
         const Vec3 xi = x[i];
         const Real ri = radius[i];
-        for (int64_t k = row_start[i + 1] - own; k < row_start[i + 1]; ++k, ++share) {
+        for (int64_t k = row_end - own; k < row_end; ++k, ++share) {
             const int64_t j = partner[k], k_mirror = mirror[k];
-            const bool b_gets = to.gets_forces(j);
+            const bool b_gets = to.gets[j] != 0;
             if (!a_gets && !b_gets) continue;
             const bool touches = a_active & (active[j] != 0) & spheres_touch(xi, ri, x[j], radius[j]);
             pending[queued] = {static_cast<int32_t>(i), static_cast<int32_t>(j), k, history[a_gets ? k : k_mirror]};

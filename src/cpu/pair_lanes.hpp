@@ -35,10 +35,9 @@ struct PairTargets {
     const int64_t* row_start;
     const int64_t* first_pair;
     PairShare* pairs;
-    const uint8_t* active;
-    const uint8_t* owned;  ///< null: every particle is owned
+    const uint8_t* gets;  ///< per particle: 1 where it gets forces here (moving, not a ghost)
 
-    bool gets_forces(int64_t i) const { return active[i] == kMovingParticle && (!owned || owned[i]); }
+    bool gets_forces(int64_t i) const { return gets[i] != 0; }
     int64_t slot(int64_t a, int64_t own) const { return own - row_start[a + 1] + first_pair[a + 1]; }
 };
 
