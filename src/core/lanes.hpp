@@ -1,5 +1,7 @@
 #pragma once
 // Host only: GCC vector extensions (scalar_math.hpp includes this outside CUDA builds).
+#include <cstddef>
+#include <utility>
 
 namespace hopper {
 
@@ -15,17 +17,23 @@ struct Lanes {
     Vector v;
 
     Lanes() : v{} {}
-    Lanes(double s) : v{s, s, s, s} {}  // NOLINT: a literal or a material constant in every lane
-    Lanes(double l0, double l1, double l2, double l3) : v{l0, l1, l2, l3} {}
+    Lanes(double s) : v(Vector{} + s) {}  // NOLINT: a literal or a material constant in every lane
     explicit Lanes(Vector x) : v(x) {}
 
+    /// Lane l = value(l): built in registers (lanes stored one by one and read back whole
+    /// would stall on store forwarding).
+    template <class F>
+    static Lanes from(F&& value) {
+        return [&]<std::size_t... l>(std::index_sequence<l...>) {
+            return Lanes(Vector{value(static_cast<int>(l))...});
+        }(std::make_index_sequence<kLanes>{});
+    }
+
     double operator[](int lane) const { return v[lane]; }
-    void set(int lane, double value) { v[lane] = value; }
 
     Lanes& operator+=(Lanes b) { v += b.v; return *this; }
     Lanes& operator-=(Lanes b) { v -= b.v; return *this; }
 };
-static_assert(kLanes == 4, "Lanes(double) broadcasts to four lanes");
 
 /// Per-lane truth values (all bits set or clear) from comparing Lanes.
 struct LaneMask {

@@ -20,17 +20,14 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
         a[l] = pair.a;
         b[l] = pair.b;
     }
-    const auto gather = [](const int64_t* i, const Real* v) { return Lanes(v[i[0]], v[i[1]], v[i[2]], v[i[3]]); };
+    const auto gather = [](const int64_t* i, const Real* v) { return Lanes::from([&](int l) { return v[i[l]]; }); };
     const auto gather3 = [](const int64_t* i, const Vec3* v) {
-        return Vec3T<Lanes>{Lanes(v[i[0]].x, v[i[1]].x, v[i[2]].x, v[i[3]].x),
-                            Lanes(v[i[0]].y, v[i[1]].y, v[i[2]].y, v[i[3]].y),
-                            Lanes(v[i[0]].z, v[i[1]].z, v[i[2]].z, v[i[3]].z)};
+        return Vec3T<Lanes>{Lanes::from([&](int l) { return v[i[l]].x; }), Lanes::from([&](int l) { return v[i[l]].y; }),
+                            Lanes::from([&](int l) { return v[i[l]].z; })};
     };
-    // a mask built by a comparison in vector registers (one stored lane by lane and read back
-    // whole would stall on store forwarding)
+    // a mask from a comparison in vector registers (one stored lane by lane would stall)
     const auto glued = [&view](const int64_t* i) {
-        const auto state = [&view](int64_t k) { return static_cast<double>(view.active[k]); };
-        return Lanes(state(i[0]), state(i[1]), state(i[2]), state(i[3])) == Lanes(kFixedParticle);
+        return Lanes::from([&](int l) { return static_cast<double>(view.active[i[l]]); }) == Lanes(kFixedParticle);
     };
     PairBodies<Lanes, LaneMask> p{gather3(a, view.x) - gather3(b, view.x),
                                   Lanes{},
@@ -45,10 +42,9 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
                                   gather3(a, view.omega),
                                   gather3(b, view.omega)};
     p.dist2 = norm2(p.d);
-    const auto spare = [q, count](int l) { return q[l < count ? l : count - 1].history; };
-    Vec3T<Lanes> hist{Lanes(spare(0).x, spare(1).x, spare(2).x, spare(3).x),
-                      Lanes(spare(0).y, spare(1).y, spare(2).y, spare(3).y),
-                      Lanes(spare(0).z, spare(1).z, spare(2).z, spare(3).z)};
+    const auto start = [q, count](int l) -> const Vec3& { return q[l < count ? l : count - 1].history; };
+    Vec3T<Lanes> hist{Lanes::from([&](int l) { return start(l).x; }), Lanes::from([&](int l) { return start(l).y; }),
+                      Lanes::from([&](int l) { return start(l).z; })};
     const PairForce<Lanes> f = touching_pair<true, Lanes, Lanes, LaneMask, Lanes>(fp, p, &hist);
     for (int l = 0; l < count; ++l) {
         const auto get = [l](const Vec3T<Lanes>& v) { return Vec3{v.x[l], v.y[l], v.z[l]}; };
