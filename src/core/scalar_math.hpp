@@ -21,17 +21,17 @@ HOPPER_HD inline float fmin(float a, float b) { return ::fminf(a, b); }
 namespace hopper {
 
 /// a if c, else b: the branch-free form in which the physics headers choose, so that the same
-/// code runs on a scalar and, on the CPU, on Lanes (core/lanes.hpp) with a mask per lane.
+/// code runs on a scalar and, on the CPU, on SimdReal (core/simd_real.hpp) with a mask per lane.
 template <class T>
     requires std::is_floating_point_v<T>
 HOPPER_HD inline T select(bool c, T a, T b) {
     return c ? a : b;
 }
-/// Whether c holds (for Lanes: in some lane).
+/// Whether c holds (for SimdReal: in some lane).
 HOPPER_HD inline bool any(bool c) { return c; }
 
 }  // namespace hopper
 
 #if !defined(__CUDACC__)
-#include "core/lanes.hpp"
+#include "core/simd_real.hpp"
 #endif

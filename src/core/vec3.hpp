@@ -59,7 +59,7 @@ template <class T>
 HOPPER_HD inline Vec3T<T> cross(Vec3T<T> a, Vec3T<T> b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-/// a if c, else b, component by component (c a bool, or a LaneMask for Vec3T<Lanes>).
+/// a if c, else b, component by component (c a bool, or a SimdMask for Vec3T<SimdReal>).
 template <class M, class T>
 HOPPER_HD inline Vec3T<T> select(M c, Vec3T<T> a, Vec3T<T> b) {
     return {select(c, a.x, b.x), select(c, a.y, b.y), select(c, a.z, b.z)};

@@ -20,17 +20,17 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
         a[l] = pair.a;
         b[l] = pair.b;
     }
-    const auto gather = [](const int64_t* i, const Real* v) { return Lanes::from([&](int l) { return v[i[l]]; }); };
+    const auto gather = [](const int64_t* i, const Real* v) { return SimdReal::from([&](int l) { return v[i[l]]; }); };
     const auto gather3 = [](const int64_t* i, const Vec3* v) {
-        return Vec3T<Lanes>{Lanes::from([&](int l) { return v[i[l]].x; }), Lanes::from([&](int l) { return v[i[l]].y; }),
-                            Lanes::from([&](int l) { return v[i[l]].z; })};
+        return Vec3T<SimdReal>{SimdReal::from([&](int l) { return v[i[l]].x; }), SimdReal::from([&](int l) { return v[i[l]].y; }),
+                            SimdReal::from([&](int l) { return v[i[l]].z; })};
     };
     // a mask from a comparison in vector registers (one stored lane by lane would stall)
     const auto glued = [&view](const int64_t* i) {
-        return Lanes::from([&](int l) { return static_cast<double>(view.active[i[l]]); }) == Lanes(kFixedParticle);
+        return SimdReal::from([&](int l) { return static_cast<double>(view.active[i[l]]); }) == SimdReal(kFixedParticle);
     };
-    PairBodies<Lanes, LaneMask> p{gather3(a, view.x) - gather3(b, view.x),
-                                  Lanes{},
+    PairBodies<SimdReal, SimdMask> p{gather3(a, view.x) - gather3(b, view.x),
+                                  SimdReal{},
                                   gather(a, view.radius),
                                   gather(b, view.radius),
                                   gather(a, view.mass),
@@ -43,11 +43,11 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
                                   gather3(b, view.omega)};
     p.dist2 = norm2(p.d);
     const auto start = [q, count](int l) -> const Vec3& { return q[l < count ? l : count - 1].history; };
-    Vec3T<Lanes> hist{Lanes::from([&](int l) { return start(l).x; }), Lanes::from([&](int l) { return start(l).y; }),
-                      Lanes::from([&](int l) { return start(l).z; })};
-    const PairForce<Lanes> f = touching_pair<true, Lanes, Lanes, LaneMask, Lanes>(fp, p, &hist);
+    Vec3T<SimdReal> hist{SimdReal::from([&](int l) { return start(l).x; }), SimdReal::from([&](int l) { return start(l).y; }),
+                      SimdReal::from([&](int l) { return start(l).z; })};
+    const PairForce<SimdReal> f = touching_pair<true, SimdReal, SimdReal, SimdMask, SimdReal>(fp, p, &hist);
     for (int l = 0; l < count; ++l) {
-        const auto get = [l](const Vec3T<Lanes>& v) { return Vec3{v.x[l], v.y[l], v.z[l]}; };
+        const auto get = [l](const Vec3T<SimdReal>& v) { return Vec3{v.x[l], v.y[l], v.z[l]}; };
         to.pairs[to.slot(q[l].a, q[l].own)] = {get(f.force_on_a), get(f.n_cross_ft), f.arm_a[l], f.arm_b[l]};
         if (to.gets_forces(q[l].a)) to.history[q[l].own] = get(hist);
         if (to.gets_forces(q[l].b)) to.history[to.mirror[q[l].own]] = get(hist);

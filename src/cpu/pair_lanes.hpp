@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/lanes.hpp"
+#include "core/simd_real.hpp"
 #include "physics/particle_forces.hpp"
 #include "state/particle_store.hpp"
 

@@ -43,7 +43,7 @@ struct ContactForce {
 /// The force on a is F_n n + F_t. With kFriction false the tangential part and the history
 /// are absent (xi is not touched and may be null). Everything is computed in T; the stored
 /// history xi is in H (double, holding T values: precision modes, docs/architecture.md; or
-/// Lanes, one contact per lane).
+/// SimdReal, one contact per lane).
 template <bool kFriction, class T = Real, class H = Real>
 HOPPER_HD HOPPER_FORCE_INLINE ContactForce<T> hertz_mindlin(const PairMaterial& m, Scalar<T> r_star,
                                                Scalar<T> m_star, Vec3T<T> n, Scalar<T> dn,

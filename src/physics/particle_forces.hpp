@@ -133,7 +133,7 @@ struct PairContribution {
 };
 
 /// What a touching pair's contact reads of its two bodies a and b, in scalar S (a double, or
-/// Lanes with one pair per lane); M says per body whether it is glued (bool, or a LaneMask).
+/// SimdReal with one pair per lane); M says per body whether it is glued (bool, or a SimdMask).
 template <class S, class M = bool>
 struct PairBodies {
     Vec3T<S> d;  ///< x_a - x_b
