@@ -109,9 +109,10 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
             scratch.pending.resize(omp_get_max_threads());
             scratch.gets.resize(n);
             uint8_t* gets = scratch.gets.data();
-#pragma omp parallel for schedule(static)
-            for (int64_t i = 0; i < n; ++i) gets[i] = gets_forces(i);
-            const PairTargets to{history, mirror, rows.row_start.data(), first_pair, pairs, gets};
+            int64_t getting = 0;
+#pragma omp parallel for schedule(static) reduction(+ : getting)
+            for (int64_t i = 0; i < n; ++i) getting += gets[i] = gets_forces(i);
+            const PairTargets to{history, mirror, rows.row_start.data(), first_pair, pairs, gets, getting == n};
 #pragma omp parallel
             {
                 const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();

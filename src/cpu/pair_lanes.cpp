@@ -37,8 +37,7 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
                                   gather(b, view.mass),
                                   glued(a),
                                   glued(b),
-                                  gather3(a, view.v),
-                                  gather3(b, view.v),
+                                  gather3(a, view.v) - gather3(b, view.v),
                                   gather3(a, view.omega),
                                   gather3(b, view.omega)};
     p.dist2 = norm2(p.d);
@@ -56,13 +55,19 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
 
 }  // namespace
 
-void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const ContactRows& rows,
-                    const PairTargets& to, int64_t begin, int64_t end, std::vector<PendingPair>& queue) {
+namespace {
+
+/// pairs_in_lanes' loop; with kAllGet every particle is moving and gets forces (no glued body,
+/// no ghost, none removed since the rebuild), so the tests of who gets forces fold away.
+template <bool kAllGet>
+void queue_and_evaluate(const ForceParams& fp, const ParticleView& view, const ContactRows& rows,
+                        const PairTargets& to, int64_t begin, int64_t end, std::vector<PendingPair>& queue) {
     // the arrays in locals: the stores below could alias the structs' fields, not these
     const int64_t* const row_start = rows.row_start.data();
     const int32_t* const partner = rows.partner.data();
     const int64_t* const mirror = to.mirror;
     const uint8_t* const active = view.active;
+    const uint8_t* const gets = to.gets;
     const Vec3* const x = view.x;
     const Real* const radius = view.radius;
     Vec3* const history = to.history;
@@ -72,14 +77,15 @@ void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const Conta
         if (static_cast<int64_t>(queue.size()) < queued + own) queue.resize(queued + own + kLanes);
         PendingPair* const pending = queue.data();
         PairShare* share = to.pairs + to.first_pair[i];
-        const bool a_gets = to.gets_forces(i), a_active = active[i] != 0;
+        const bool a_gets = kAllGet || gets[i] != 0, a_active = kAllGet || active[i] != 0;
         const Vec3 xi = x[i];
         const Real ri = radius[i];
         for (int64_t k = row_end - own; k < row_end; ++k, ++share) {
             const int64_t j = partner[k], k_mirror = mirror[k];
-            const bool b_gets = to.gets[j] != 0;
+            const bool b_gets = kAllGet || gets[j] != 0;
             if (!a_gets && !b_gets) continue;
-            const bool touches = a_active & (active[j] != 0) & spheres_touch(xi, ri, x[j], radius[j]);
+            const bool b_active = kAllGet || active[j] != 0;
+            const bool touches = a_active & b_active & spheres_touch(xi, ri, x[j], radius[j]);
             pending[queued] = {static_cast<int32_t>(i), static_cast<int32_t>(j), k, history[a_gets ? k : k_mirror]};
             queued += touches;
             *share = PairShare{};
@@ -93,6 +99,14 @@ void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const Conta
         queued -= q;
     }
     if (queued > 0) evaluate_pairs_in_lanes(fp, view, queue.data(), static_cast<int>(queued), to);
+}
+
+}  // namespace
+
+void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const ContactRows& rows,
+                    const PairTargets& to, int64_t begin, int64_t end, std::vector<PendingPair>& queue) {
+    if (to.all_get) queue_and_evaluate<true>(fp, view, rows, to, begin, end, queue);
+    else queue_and_evaluate<false>(fp, view, rows, to, begin, end, queue);
 }
 
 }  // namespace hopper

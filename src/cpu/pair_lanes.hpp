@@ -36,6 +36,7 @@ struct PairTargets {
     const int64_t* first_pair;
     PairShare* pairs;
     const uint8_t* gets;  ///< per particle: 1 where it gets forces here (moving, not a ghost)
+    bool all_get;         ///< every particle gets forces
 
     bool gets_forces(int64_t i) const { return gets[i] != 0; }
     int64_t slot(int64_t a, int64_t own) const { return own - row_start[a + 1] + first_pair[a + 1]; }

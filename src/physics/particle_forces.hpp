@@ -140,7 +140,8 @@ struct PairBodies {
     S dist2;     ///< |d|^2, below (R_a + R_b)^2
     S ra, rb, ma, mb;
     M fixed_a, fixed_b;
-    Vec3T<S> va, vb, wa, wb;  ///< velocities and spins (spins unread without friction)
+    Vec3T<S> vr;      ///< v_a - v_b
+    Vec3T<S> wa, wb;  ///< spins (unread without friction)
 };
 
 /// The force on a of one touching pair and its torques on a and on b, in scalar F, the torques
@@ -171,7 +172,7 @@ HOPPER_HD HOPPER_FORCE_INLINE PairForce<F> touching_pair(const ForceParams& prm,
     const Vec3T<S> arm_omega = kF ? ca * p.wa + cb * p.wb : Vec3T<S>{};
     const Vec3T<F> n = vec_cast<F>(nrm);
     const ContactForce<F> cf = hertz_mindlin<kF, F, H>(prm.particle_particle, F(r_star), F(m_star), n, F(dn),
-                                                       vec_cast<F>(p.va - p.vb), vec_cast<F>(arm_omega), hist,
+                                                       vec_cast<F>(p.vr), vec_cast<F>(arm_omega), hist,
                                                        F(prm.dt));
     PairForce<F> out;
     out.force_on_a = cf.normal * n + cf.tangential;
@@ -208,8 +209,7 @@ HOPPER_HD HOPPER_FORCE_INLINE bool pair_force(const ForceParams& prm, const Part
     bodies.mb = S(p.mass[b]);
     bodies.fixed_a = p.active[a] == kFixedParticle;
     bodies.fixed_b = p.active[b] == kFixedParticle;
-    bodies.va = vec_cast<S>(p.v[a]);
-    bodies.vb = vec_cast<S>(p.v[b]);
+    bodies.vr = vec_cast<S>(p.v[a]) - vec_cast<S>(p.v[b]);
     if constexpr (kF) {
         bodies.wa = vec_cast<S>(p.omega[a]);
         bodies.wb = vec_cast<S>(p.omega[b]);
