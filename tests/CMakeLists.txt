@@ -41,6 +41,7 @@ hopper_test(unit_tests LABEL unit SOURCES
   unit/test_rng.cpp
   unit/test_contact_rows.cpp
   unit/test_half_list.cpp
+  unit/test_simd_real.cpp
   unit/test_ownership_map.cpp
   unit/test_scene.cpp
   unit/test_study.cpp
