@@ -1,12 +1,10 @@
 #include "cpu/pair_lanes.hpp"
 
-#include <algorithm>
-
 namespace hopper {
 namespace {
 
 /// Pairs q[0..count) (count <= kLanes) evaluated side by side, one per lane, by the physics
-/// that pair_contribution runs on one (touching_pair): the same operations on the same
+/// that pair_force runs on one (touching_pair): the same operations on the same
 /// values, so each pair's share and history have the scalar code's bits. Spare lanes repeat
 /// the last pair and write nothing.
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -53,10 +51,6 @@ void evaluate_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, co
     }
 }
 
-}  // namespace
-
-namespace {
-
 /// pairs_in_lanes' loop; with kAllGet every particle is moving and gets forces (no glued body,
 /// no ghost, none removed since the rebuild), so the tests of who gets forces fold away.
 template <bool kAllGet>
@@ -85,7 +79,7 @@ void queue_and_evaluate(const ForceParams& fp, const ParticleView& view, const C
             const bool b_gets = kAllGet || gets[j] != 0;
             if (!a_gets && !b_gets) continue;
             const bool b_active = kAllGet || active[j] != 0;
-            const bool touches = a_active & b_active & spheres_touch(xi, ri, x[j], radius[j]);
+            const bool touches = a_active & b_active & !spheres_apart<Real>(norm2(xi - x[j]), ri + radius[j]);
             pending[queued] = {static_cast<int32_t>(i), static_cast<int32_t>(j), k, history[a_gets ? k : k_mirror]};
             queued += touches;
             *share = PairShare{};

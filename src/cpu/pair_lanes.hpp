@@ -42,19 +42,13 @@ struct PairTargets {
     int64_t slot(int64_t a, int64_t own) const { return own - row_start[a + 1] + first_pair[a + 1]; }
 };
 
-/// Whether spheres at xa and xb of radii ra and rb touch: pair_force's test, in its arithmetic.
-inline bool spheres_touch(const Vec3& xa, Real ra, const Vec3& xb, Real rb) {
-    const Real sum_r = ra + rb;
-    return !(norm2(xa - xb) >= sum_r * sum_r);
-}
-
 /// The pairs of rows [begin, end) (each in its body a's row, ContactRows::first_pair): every
 /// pair gets the zeros of an open one, and the touching ones queue up, with the history they
 /// start from, for their lanes to overwrite those. Queueing has no branch on touching (which
 /// no predictor guesses); the queue is evaluated after each row while it holds a full set of
 /// lanes, so a pair's data are still in cache when its lane runs.
-/// Compiled for several instruction sets (AVX2, AVX-512 and plain x86-64), the best one the
-/// processor has chosen at load time; each gives the same bits.
+/// The lane evaluation is compiled for AVX2 and for plain x86-64, the processor's choosing one at
+/// load time; both give the same bits.
 void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const ContactRows& rows,
                     const PairTargets& to, int64_t begin, int64_t end, std::vector<PendingPair>& queue);
 

@@ -156,6 +156,13 @@ struct PairForce {
     HOPPER_HD Vec3T<F> torque_on_b() const { return arm_b * n_cross_ft; }
 };
 
+/// Whether spheres whose centres are dist2 apart squared, radii summing to sum_r, are apart:
+/// every pair's contact test (pair_force; the CPU's pair queue, cpu/pair_lanes.cpp).
+template <class S>
+HOPPER_HD inline bool spheres_apart(Scalar<S> dist2, Scalar<S> sum_r) {
+    return dist2 >= sum_r * sum_r;
+}
+
 /// The contact of a touching pair (docs/model.md §1-§4) with its tangential history `hist`
 /// (in H; null without friction): the geometry in S, the contact force in F.
 template <bool kF, class S, class F, class M, class H>
@@ -201,7 +208,7 @@ HOPPER_HD HOPPER_FORCE_INLINE bool pair_force(const ForceParams& prm, const Part
     bodies.d = vec_cast<S>(p.x[a]) - vec_cast<S>(p.x[b]);
     const S sum_r = bodies.ra + bodies.rb;
     bodies.dist2 = norm2(bodies.d);
-    if (bodies.dist2 >= sum_r * sum_r) {
+    if (spheres_apart<S>(bodies.dist2, sum_r)) {
         if constexpr (kF) *hist = Vec3{};  // separated: history resets
         return false;
     }
