@@ -54,8 +54,7 @@ private:
             rebuild(old_rows, old_of_new);
             ++c.rebuilds;
         }
-        compute_forces<FS>(prm, m_baffle_closed, p, m_state.rows, m_pairs);
-        second_kick<FS>(prm, p);
+        forces_and_second_kick<FS>(prm, m_baffle_closed, p, m_state.rows, m_pairs);
     }
 
     void rebuild(const ContactRows& old_rows, const std::vector<int32_t>& old_of_new) {

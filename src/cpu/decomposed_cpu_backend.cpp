@@ -30,8 +30,7 @@ public:
     }
 
     void second_half(LocalState& s, bool baffle_closed) {
-        compute_forces<FS>(m_params, baffle_closed, s.p, s.rows, m_pairs, s.owned.data());
-        second_kick<FS>(m_params, s.p, s.owned.data());
+        forces_and_second_kick<FS>(m_params, baffle_closed, s.p, s.rows, m_pairs, s.owned.data());
     }
 
     /// The owned particles still in the simulation, with their rows (a ghost partner has

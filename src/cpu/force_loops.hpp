@@ -23,6 +23,7 @@ struct PairScratch {
     std::vector<uint8_t> gets;  ///< per particle, whether it gets forces (PairTargets::gets)
 };
 
+
 /// The pair of entry k of body a's row (partner j > a) into its slot: computed from a's copy
 /// of the history, or from b's copy where a gets no forces here (glued, a ghost) and b does.
 /// Each copy a row uses is written; an open pair (separated, or a partner gone) stores zeros.
@@ -41,33 +42,43 @@ HOPPER_FORCE_INLINE void pair_into_slot(const ForceParams& fp, const ParticleVie
     if (b_gets) *mirror = h;
 }
 
-/// Adds particle i's wall terms to its sum of gravity and contacts, and stores the result.
+/// Stores particle i's force and torque and, with kKick, gives it the second half kick
+/// (second_kick's, while its velocity is in cache: nothing else reads it until the next step).
+template <class FS, bool kKick>
+HOPPER_FORCE_INLINE void store_forces(const SimParams& prm, ParticleStore& p, int64_t i, const ForceTorque& out) {
+    constexpr bool kF = FS::kFriction;
+    p.force[i] = out.force;
+    if constexpr (kF) p.torque[i] = out.torque;
+    if constexpr (kKick)
+        second_half<FS>(p.velocity[i], kF ? &p.omega[i] : nullptr, out.force, kF ? out.torque : Vec3{}, p.mass[i],
+                        p.radius[i], prm.dt);
+}
+
+/// Adds particle i's wall terms to its sum of gravity and contacts.
 template <class FS>
-HOPPER_FORCE_INLINE void add_walls_and_store(const ForceParams& fp, const FunnelGeometry& g, bool baffle_closed,
-                                             const ParticleView& view, ParticleStore& p, int64_t i,
-                                             ForceTorque& out) {
+HOPPER_FORCE_INLINE void add_walls(const ForceParams& fp, const FunnelGeometry& g, bool baffle_closed,
+                                   const ParticleView& view, ParticleStore& p, int64_t i, ForceTorque& out) {
     constexpr bool kF = FS::kFriction;
     const WallHistoryView wall{kF ? &p.wall_history[i * kWallSlots] : nullptr, 1};
     // unrolled, each term is its own wall's code: no branching on s, the sum kept in registers
 #pragma GCC unroll 4
     for (int s = 0; s < kWallTerms; ++s)
         add<kF, typename FS::StateReal>(out, wall_term<FS>(fp, g, baffle_closed, view, i, wall, s));
-    p.force[i] = out.force;
-    if constexpr (kF) p.torque[i] = out.torque;
 }
 
-/// Contact, wall and gravity forces on every moving particle (a glued one needs none). With
-/// friction each pair is computed once, into its slot of the half list (ContactRows::pair_slot),
-/// and its history written to the rows that use it; then each particle sums gravity, its
-/// entries in partner order (each from its pair's slot) and its walls: the same contributions
-/// in the same order as particle_forces, so the same bits (docs/architecture.md
-/// "Deterministic"). Without friction (or rows without a half list) every row computes its own
-/// entries. Each loop iteration writes only its own particle's sums, its own slots and the
-/// history copies of the pairs it owns: no atomics. With `owned`, only particles with
-/// owned[i] != 0 (not ghosts) get forces.
-template <class FS>
-void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
-                    PairScratch& scratch, const uint8_t* owned = nullptr) {
+/// Contact, wall and gravity forces on every moving particle (a glued one needs none), and with
+/// kKick the second half kick. With friction each pair is computed once, into its slot of the
+/// half list (ContactRows::pair_slot), and its history written to the rows that use it; then
+/// each particle sums gravity, its entries in partner order (each from its pair's slot) and its
+/// walls: the same contributions in the same order as particle_forces, so the same bits
+/// (docs/architecture.md "Deterministic"). In double, touching pairs and wall contacts are
+/// evaluated kLanes at a time (pair_lanes.hpp, wall_lanes.hpp). Without friction (or rows
+/// without a half list) every row computes its own entries. Each loop iteration writes only its
+/// own particle's sums, its own slots and the history copies of the pairs it owns: no atomics.
+/// With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
+template <class FS, bool kKick>
+void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows, PairScratch& scratch,
+            const uint8_t* owned) {
     constexpr bool kF = FS::kFriction;
     using S = typename FS::StateReal;
     const int64_t n = static_cast<int64_t>(p.size());
@@ -91,7 +102,8 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
                               static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
             ForceTorque out = weight<FS>(fp, view, i);
             for (int32_t e = 0; e < row.count; ++e) add<kF, S>(out, row_contribution<FS>(fp, view, i, row, e));
-            add_walls_and_store<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
+            add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
+            store_forces<FS, kKick>(prm, p, i, out);
         }
         return;
     }
@@ -101,17 +113,17 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
         const int64_t* first_pair = rows.first_pair.data();
         const int64_t* mirror = rows.mirror.data();
         Vec3* history = rows.history.data();
+        scratch.gets.resize(n);
+        uint8_t* gets = scratch.gets.data();
+        int64_t getting = 0;
+#pragma omp parallel for schedule(static) reduction(+ : getting)
+        for (int64_t i = 0; i < n; ++i) getting += gets[i] = gets_forces(i);
         // the pairs that a row here uses, each into its slot; a's own pairs are its last
         // entries, in slot order. In double, the touching ones are queued per thread and
         // evaluated kLanes at a time (pair_lanes.hpp), the open ones get their zeros at once.
         constexpr bool kInLanes = std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>;
         if constexpr (kInLanes) {
             scratch.pending.resize(omp_get_max_threads());
-            scratch.gets.resize(n);
-            uint8_t* gets = scratch.gets.data();
-            int64_t getting = 0;
-#pragma omp parallel for schedule(static) reduction(+ : getting)
-            for (int64_t i = 0; i < n; ++i) getting += gets[i] = gets_forces(i);
             const PairTargets to{history, mirror, rows.row_start.data(), first_pair, pairs, gets, getting == n};
 #pragma omp parallel
             {
@@ -123,12 +135,10 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
             for (int64_t i = 0; i < n; ++i) {
                 const int64_t own = first_pair[i + 1] - first_pair[i];
                 const int64_t first = rows.row_start[i + 1] - own;
-                const bool a_gets = gets_forces(i);
                 for (int64_t e = 0; e < own; ++e) {
                     const int64_t k = first + e, j = partner[k];
-                    const bool b_gets = gets_forces(j);
-                    if (a_gets || b_gets)
-                        pair_into_slot<FS>(fp, view, i, j, a_gets, b_gets, &history[k], &history[mirror[k]],
+                    if (gets[i] || gets[j])
+                        pair_into_slot<FS>(fp, view, i, j, gets[i], gets[j], &history[k], &history[mirror[k]],
                                            pairs[first_pair[i] + e]);
                 }
             }
@@ -138,7 +148,7 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
         const int32_t* slot = rows.pair_slot.data();
 #pragma omp parallel for schedule(static)
         for (int64_t i = 0; i < n; ++i) {
-            if (!gets_forces(i)) continue;
+            if (!gets[i]) continue;
             ForceTorque out = weight<FS>(fp, view, i);
             const int64_t own = first_pair[i + 1] - first_pair[i];
             const int64_t first = rows.row_start[i + 1] - own;
@@ -155,9 +165,25 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
                 const PairShare& c = pairs[first_pair[i] + e];
                 accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
             }
-            add_walls_and_store<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
+            add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
+            store_forces<FS, kKick>(prm, p, i, out);
         }
     }
+}
+
+/// The forces and torques of every moving (owned) particle (forces): what the tests compare.
+template <class FS>
+void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
+                    PairScratch& scratch, const uint8_t* owned = nullptr) {
+    forces<FS, false>(prm, baffle_closed, p, rows, scratch, owned);
+}
+
+/// A step's second half: the forces (forces), each particle's second half kick right after its
+/// own sum.
+template <class FS>
+void forces_and_second_kick(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
+                            PairScratch& scratch, const uint8_t* owned = nullptr) {
+    forces<FS, true>(prm, baffle_closed, p, rows, scratch, owned);
 }
 
 /// Opening the baffle: every particle's baffle contact loses its history (drop_baffle_history).
@@ -195,18 +221,6 @@ FirstHalfStep kick_drift(const SimParams& prm, ParticleStore& p, const std::vect
         max_disp2 = std::max(max_disp2, norm2(p.position[i] - reference[i]));
     }
     return {exits, max_disp2};
-}
-
-/// The second half kick of every active (owned) particle.
-template <class FS>
-void second_kick(const SimParams& prm, ParticleStore& p, const uint8_t* owned = nullptr) {
-    const int64_t n = static_cast<int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-    for (int64_t i = 0; i < n; ++i) {
-        if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
-        second_half<FS>(p.velocity[i], FS::kFriction ? &p.omega[i] : nullptr, p.force[i],
-                        FS::kFriction ? p.torque[i] : Vec3{}, p.mass[i], p.radius[i], prm.dt);
-    }
 }
 
 /// The stage machine's totals over every active (owned) particle: integer sums and maxima, so

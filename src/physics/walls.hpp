@@ -159,9 +159,10 @@ HOPPER_HD inline WallContactT<T> baffle_disc_contact(const FunnelGeometry& g, Ve
 template <bool kCone, class T = Real>
 HOPPER_HD HOPPER_FORCE_INLINE WallContactT<T> bottom_contact(const FunnelGeometry& g, Vec3T<T> p, Scalar<T> radius,
                                                 bool baffle_closed) {
-    const WallContactT<T> face = kCone ? cone_contact(g, p, radius) : flat_bottom_contact(g, p, radius, baffle_closed);
-    if (face.touching || baffle_closed) return face;
-    return rim_contact(g, p, radius);
+    // one variable, not a choice of two returned structs: its fields stay in registers
+    WallContactT<T> c = kCone ? cone_contact(g, p, radius) : flat_bottom_contact(g, p, radius, baffle_closed);
+    if (!c.touching && !baffle_closed) c = rim_contact(g, p, radius);
+    return c;
 }
 
 /// The closed baffle's own contact (history slot kWallBaffle): on a cone bottom the disc; on a

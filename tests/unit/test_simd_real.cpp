@@ -122,7 +122,9 @@ TEST(SimdReal, TheCasesReachTheCapsBranches) {
             EXPECT_LT(f_n, 0) << n;
             EXPECT_EQ(f_t, 0) << n;
         }
-        if (n % 7 == 3) EXPECT_NEAR(f_t, mat.mu * f_n, 1e-9 * f_n) << n;
+        if (n % 7 == 3) {
+            EXPECT_NEAR(f_t, mat.mu * f_n, 1e-9 * f_n) << n;
+        }
     }
 }
 
