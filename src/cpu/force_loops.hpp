@@ -15,14 +15,23 @@
 
 namespace hopper {
 
+/// The share of one pair that both of its rows read, one cache line: the force on body a (b
+/// feels the opposite) and the torques' factors (PairForce): body k's torque is
+/// arm_k * (n x F_t), multiplied in the force scalar by the row that reads it.
+struct alignas(64) PairShare {
+    Vec3 force_on_a;
+    Vec3 n_cross_ft;
+    Real arm_a = 0, arm_b = 0;
+};
+
 /// compute_forces' scratch, kept between steps: per pair slot (ContactRows::pair_slot), the
-/// pair's share (zeros while it is open); per thread, its touching pairs waiting for lanes.
+/// pair's share (zeros while it is open; in double only the pairs whose bodies' rows are summed
+/// by two threads); per thread, its touching pairs waiting for lanes.
 struct PairScratch {
     std::vector<PairShare> pairs;
     std::vector<std::vector<PendingPair>> pending;
     std::vector<uint8_t> gets;  ///< per particle, whether it gets forces (PairTargets::gets)
 };
-
 
 /// The pair of entry k of body a's row (partner j > a) into its slot: computed from a's copy
 /// of the history, or from b's copy where a gets no forces here (glued, a ghost) and b does.
@@ -110,60 +119,85 @@ void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactR
     if constexpr (kF) {
         scratch.pairs.resize(rows.pairs);
         PairShare* pairs = scratch.pairs.data();
+        const int64_t* row_start = rows.row_start.data();
         const int64_t* first_pair = rows.first_pair.data();
+        const int32_t* slot = rows.pair_slot.data();
         const int64_t* mirror = rows.mirror.data();
         Vec3* history = rows.history.data();
-        scratch.gets.resize(n);
-        uint8_t* gets = scratch.gets.data();
-        int64_t getting = 0;
-#pragma omp parallel for schedule(static) reduction(+ : getting)
-        for (int64_t i = 0; i < n; ++i) getting += gets[i] = gets_forces(i);
-        // the pairs that a row here uses, each into its slot; a's own pairs are its last
-        // entries, in slot order. In double, the touching ones are queued per thread and
-        // evaluated kLanes at a time (pair_lanes.hpp), the open ones get their zeros at once.
+        // a torque is its factors' product in the force scalar, as touching_pair's
+        const auto torque = [](Real arm, const Vec3& n_cross_ft) {
+            using F = typename FS::ForceReal;
+            return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
+        };
+        const auto pair_into_its_slot = [&](int64_t i, int64_t k) {
+            const int64_t j = partner[k];
+            if (gets_forces(i) || gets_forces(j))
+                pair_into_slot<FS>(fp, view, i, j, gets_forces(i), gets_forces(j), &history[k], &history[mirror[k]],
+                                   pairs[slot[k]]);
+        };
         constexpr bool kInLanes = std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>;
         if constexpr (kInLanes) {
+            // each thread sums its own block of rows as the pairs go by (pair_lanes.hpp), from
+            // gravity on; a pair whose body b is in a later block is computed first, into its
+            // slot, and added from there: to b's sum before any of b's own block, to a's after
+            // a's other pairs (partners are sorted, so such pairs are the last of a's row)
+            scratch.gets.resize(n);
+            uint8_t* gets = scratch.gets.data();
+            int64_t getting = 0;
+#pragma omp parallel for schedule(static) reduction(+ : getting)
+            for (int64_t i = 0; i < n; ++i) {
+                getting += gets[i] = gets_forces(i);
+                if (!gets[i]) continue;
+                p.force[i] = weight<FS>(fp, view, i).force;
+                p.torque[i] = Vec3{};
+            }
             scratch.pending.resize(omp_get_max_threads());
-            const PairTargets to{history, mirror, rows.row_start.data(), first_pair, pairs, gets, getting == n};
+            const PairTargets to{history, mirror, gets, getting == n, p.force.data(), p.torque.data()};
 #pragma omp parallel
             {
                 const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
-                pairs_in_lanes(fp, view, rows, to, n * t / threads, n * (t + 1) / threads, scratch.pending[t]);
-            }
-        } else {
-#pragma omp parallel for schedule(static)
-            for (int64_t i = 0; i < n; ++i) {
-                const int64_t own = first_pair[i + 1] - first_pair[i];
-                const int64_t first = rows.row_start[i + 1] - own;
-                for (int64_t e = 0; e < own; ++e) {
-                    const int64_t k = first + e, j = partner[k];
-                    if (gets[i] || gets[j])
-                        pair_into_slot<FS>(fp, view, i, j, gets[i], gets[j], &history[k], &history[mirror[k]],
-                                           pairs[first_pair[i] + e]);
+                const int64_t begin = n * t / threads, end = n * (t + 1) / threads;
+                for (int64_t i = begin; i < end; ++i)
+                    for (int64_t k = own_pairs_below(rows, i, end); k < row_start[i + 1]; ++k) pair_into_its_slot(i, k);
+#pragma omp barrier
+                for (int64_t i = begin; i < end; ++i) {
+                    if (!gets[i]) continue;
+                    for (int64_t k = row_start[i]; k < row_start[i + 1] && partner[k] < begin; ++k) {
+                        const PairShare& c = pairs[slot[k]];
+                        p.force[i] = p.force[i] + (-c.force_on_a);
+                        p.torque[i] = p.torque[i] + torque(c.arm_b, c.n_cross_ft);
+                    }
                 }
+                const auto finish = [&](int64_t i) {
+                    if (!gets[i]) return;
+                    ForceTorque out{p.force[i], p.torque[i]};
+                    for (int64_t k = own_pairs_below(rows, i, end); k < row_start[i + 1]; ++k) {
+                        const PairShare& c = pairs[slot[k]];
+                        accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
+                    }
+                    add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
+                    store_forces<FS, kKick>(prm, p, i, out);
+                };
+                if (to.all_get) sum_rows_in_lanes<true>(fp, view, rows, to, begin, end, scratch.pending[t], finish);
+                else sum_rows_in_lanes<false>(fp, view, rows, to, begin, end, scratch.pending[t], finish);
             }
+            return;
         }
-        // each particle's sum in partner order: the pairs it is body b of (the opposite force,
-        // b's torque; x - y and x + (-y) round alike), then its own
-        const int32_t* slot = rows.pair_slot.data();
+        // every pair a row here uses into its slot; a's own pairs are its last entries
+#pragma omp parallel for schedule(static)
+        for (int64_t i = 0; i < n; ++i)
+            for (int64_t k = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]); k < row_start[i + 1]; ++k)
+                pair_into_its_slot(i, k);
+        // then each particle's sum in partner order: the pairs it is body b of (the opposite
+        // force, b's torque; x - y and x + (-y) round alike), then its own
 #pragma omp parallel for schedule(static)
         for (int64_t i = 0; i < n; ++i) {
-            if (!gets[i]) continue;
+            if (!gets_forces(i)) continue;
             ForceTorque out = weight<FS>(fp, view, i);
-            const int64_t own = first_pair[i + 1] - first_pair[i];
-            const int64_t first = rows.row_start[i + 1] - own;
-            // a torque is its factors' product in the force scalar, as touching_pair's
-            const auto torque = [](Real arm, const Vec3& n_cross_ft) {
-                using F = typename FS::ForceReal;
-                return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
-            };
-            for (int64_t k = rows.row_start[i]; k < first; ++k) {
+            for (int64_t k = row_start[i]; k < row_start[i + 1]; ++k) {
                 const PairShare& c = pairs[slot[k]];
-                accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
-            }
-            for (int64_t e = 0; e < own; ++e) {
-                const PairShare& c = pairs[first_pair[i] + e];
-                accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
+                if (partner[k] < i) accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
+                else accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
             }
             add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
             store_forces<FS, kKick>(prm, p, i, out);

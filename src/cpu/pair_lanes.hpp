@@ -8,15 +8,6 @@
 
 namespace hopper {
 
-/// The share of one pair that both of its rows read, one cache line: the force on body a (b
-/// feels the opposite) and the torques' factors (PairForce): body k's torque is
-/// arm_k * (n x F_t), multiplied in the force scalar by the row that reads it.
-struct alignas(64) PairShare {
-    Vec3 force_on_a;
-    Vec3 n_cross_ft;
-    Real arm_a = 0, arm_b = 0;
-};
-
 /// A touching pair waiting for its lane: bodies a < b, the entry of b in a's row and the
 /// pair's tangential history.
 struct PendingPair {
@@ -26,30 +17,91 @@ struct PendingPair {
 };
 
 /// Where a pair's results go: its history copies (entry own in a's row, mirror[own] in b's),
-/// its slot in `pairs` (a's own pairs are the last entries of its row, in slot order), and
-/// which of its rows get forces here (a glued body or a ghost gets none; each copy a row uses
-/// is written).
+/// and the force and torque sums of its bodies that get forces here (a glued body or a ghost
+/// gets none; each history copy a row uses is written).
 struct PairTargets {
     Vec3* history;
     const int64_t* mirror;
-    const int64_t* row_start;
-    const int64_t* first_pair;
-    PairShare* pairs;
     const uint8_t* gets;  ///< per particle: 1 where it gets forces here (moving, not a ghost)
     bool all_get;         ///< every particle gets forces
+    Vec3* force;          ///< per particle, its sum so far
+    Vec3* torque;
 
     bool gets_forces(int64_t i) const { return gets[i] != 0; }
-    int64_t slot(int64_t a, int64_t own) const { return own - row_start[a + 1] + first_pair[a + 1]; }
 };
 
-/// The pairs of rows [begin, end) (each in its body a's row, ContactRows::first_pair): every
-/// pair gets the zeros of an open one, and the touching ones queue up, with the history they
-/// start from, for their lanes to overwrite those. Queueing has no branch on touching (which
-/// no predictor guesses); the queue is evaluated after each row while it holds a full set of
-/// lanes, so a pair's data are still in cache when its lane runs.
-/// The lane evaluation is compiled for AVX2 and for plain x86-64, the processor's choosing one at
-/// load time; both give the same bits.
-void pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const ContactRows& rows,
-                    const PairTargets& to, int64_t begin, int64_t end, std::vector<PendingPair>& queue);
+/// Pairs q[0..count) (count <= kLanes) evaluated side by side, one per lane, by the physics
+/// that pair_force runs on one (touching_pair): the same operations on the same values, so
+/// each pair's force, torques and history have the scalar code's bits. Each pair's force and
+/// torques are added to its bodies' sums, in queue order (a's: F and arm_a (n x F_t); b's: -F
+/// and arm_b (n x F_t), as contact_torque's product), its histories written. Compiled for AVX2
+/// and for plain x86-64, the processor's choosing one at load time; both give the same bits.
+void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const PendingPair* q, int count,
+                        const PairTargets& to);
+
+/// The first entry of row i's own pairs (its last entries) whose partner is `limit` or above.
+inline int64_t own_pairs_below(const ContactRows& rows, int64_t i, int64_t limit) {
+    const int64_t begin = rows.row_start[i + 1] - (rows.first_pair[i + 1] - rows.first_pair[i]);
+    int64_t k = rows.row_start[i + 1];
+    while (k > begin && rows.partner[k - 1] >= limit) --k;
+    return k;
+}
+
+/// The contacts of rows [begin, end) with their own pairs of partner below `end`, summed in
+/// lanes: each sum gets its contributions in partner order (the pairs it is body b of come
+/// from rows before its own), so the sums have the bits of a particle-by-particle loop. Open
+/// pairs get their histories cleared; touching ones queue up, without a branch on touching
+/// (which no predictor guesses), and the queue is evaluated after each row while it holds a
+/// full set of lanes, so a pair's data are still in cache. Once every pair of particle i is in
+/// its sums, finish(i) is called, in order of i.
+template <bool kAllGet, class Finish>
+void sum_rows_in_lanes(const ForceParams& fp, const ParticleView& view, const ContactRows& rows,
+                       const PairTargets& to, int64_t begin, int64_t end, std::vector<PendingPair>& queue,
+                       Finish&& finish) {
+    // the arrays in locals: the stores below could alias the structs' fields, not these
+    const int64_t* const row_start = rows.row_start.data();
+    const int64_t* const first_pair = rows.first_pair.data();
+    const int32_t* const partner = rows.partner.data();
+    const int64_t* const mirror = to.mirror;
+    const uint8_t* const active = view.active;
+    const uint8_t* const gets = to.gets;
+    const Vec3* const x = view.x;
+    const Real* const radius = view.radius;
+    Vec3* const history = to.history;
+    const bool last_rows = end == static_cast<int64_t>(rows.rows());
+    int64_t queued = 0, finished = begin;
+    for (int64_t i = begin; i < end; ++i) {
+        const int64_t row_end = last_rows ? row_start[i + 1] : own_pairs_below(rows, i, end);
+        const int64_t own_begin = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]);
+        if (static_cast<int64_t>(queue.size()) < queued + row_end - own_begin)
+            queue.resize(queued + row_end - own_begin + kLanes);
+        PendingPair* const pending = queue.data();
+        const bool a_gets = kAllGet || gets[i] != 0, a_active = kAllGet || active[i] != 0;
+        const Vec3 xi = x[i];
+        const Real ri = radius[i];
+        for (int64_t k = own_begin; k < row_end; ++k) {
+            const int64_t j = partner[k], k_mirror = mirror[k];
+            const bool b_gets = kAllGet || gets[j] != 0;
+            if (!a_gets && !b_gets) continue;
+            const bool b_active = kAllGet || active[j] != 0;
+            const bool touches = a_active & b_active & !spheres_apart<Real>(norm2(xi - x[j]), ri + radius[j]);
+            pending[queued] = {static_cast<int32_t>(i), static_cast<int32_t>(j), k, history[a_gets ? k : k_mirror]};
+            queued += touches;
+            if (a_gets) history[k] = Vec3{};
+            if (b_gets) history[k_mirror] = Vec3{};
+        }
+        if (queued >= kLanes) {
+            int64_t q = 0;
+            for (; q + kLanes <= queued; q += kLanes) add_pairs_in_lanes(fp, view, pending + q, kLanes, to);
+            for (int64_t r = q; r < queued; ++r) pending[r - q] = pending[r];  // fewer than kLanes
+            queued -= q;
+        }
+        // the rows before the first pair still queued have every pair in their sums
+        for (const int64_t complete = queued > 0 ? pending[0].a : i + 1; finished < complete; ++finished)
+            finish(finished);
+    }
+    if (queued > 0) add_pairs_in_lanes(fp, view, queue.data(), static_cast<int>(queued), to);
+    for (; finished < end; ++finished) finish(finished);
+}
 
 }  // namespace hopper
