@@ -15,15 +15,6 @@
 
 namespace hopper {
 
-/// The share of one pair that both of its rows read, one cache line: the force on body a (b
-/// feels the opposite) and the torques' factors (PairForce): body k's torque is
-/// arm_k * (n x F_t), multiplied in the force scalar by the row that reads it.
-struct alignas(64) PairShare {
-    Vec3 force_on_a;
-    Vec3 n_cross_ft;
-    Real arm_a = 0, arm_b = 0;
-};
-
 /// compute_forces' scratch, kept between steps: per pair slot (ContactRows::pair_slot), the
 /// pair's share (zeros while it is open; in double only the pairs whose bodies' rows are summed
 /// by two threads); per thread, its touching pairs waiting for lanes.
@@ -157,10 +148,10 @@ void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactR
             {
                 const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
                 const int64_t begin = n * t / threads, end = n * (t + 1) / threads;
-                for (int64_t i = begin; i < end; ++i)
-                    for (int64_t k = own_pairs_below(rows, i, end); k < row_start[i + 1]; ++k) pair_into_its_slot(i, k);
+                if (to.all_get) crossing_pairs_into_slots<true>(fp, view, rows, to, begin, end, scratch.pending[t], pairs);
+                else crossing_pairs_into_slots<false>(fp, view, rows, to, begin, end, scratch.pending[t], pairs);
 #pragma omp barrier
-                for (int64_t i = begin; i < end; ++i) {
+                for (int64_t i = begin > 0 ? begin : end; i < end; ++i) {  // the first block: none
                     if (!gets[i]) continue;
                     for (int64_t k = row_start[i]; k < row_start[i + 1] && partner[k] < begin; ++k) {
                         const PairShare& c = pairs[slot[k]];

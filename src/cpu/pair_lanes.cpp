@@ -4,12 +4,12 @@
 
 namespace hopper {
 
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("avx2", "default"), noinline))
-#endif
-void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const PendingPair* q, int count,
-                        const PairTargets& to) {
-    // spare lanes repeat the last pair and write nothing
+namespace {
+
+/// The contacts of pairs q[0..count) (count <= kLanes), one per lane; spare lanes repeat the
+/// last pair. `hist` gets the histories.
+HOPPER_FORCE_INLINE PairForce<SimdReal> pairs_in_lanes(const ForceParams& fp, const ParticleView& view,
+                                                       const PendingPair* q, int count, Vec3T<SimdReal>& hist) {
     int64_t a[kLanes], b[kLanes];
     for (int l = 0; l < kLanes; ++l) {
         const PendingPair& pair = q[l < count ? l : count - 1];
@@ -33,9 +33,20 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
                                      gather_lanes(b, view.omega)};
     p.dist2 = norm2(p.d);
     const auto start = [q, count](int l) -> const Vec3& { return q[l < count ? l : count - 1].history; };
-    Vec3T<SimdReal> hist{SimdReal::from([&](int l) { return start(l).x; }), SimdReal::from([&](int l) { return start(l).y; }),
+    hist = {SimdReal::from([&](int l) { return start(l).x; }), SimdReal::from([&](int l) { return start(l).y; }),
                          SimdReal::from([&](int l) { return start(l).z; })};
-    const PairForce<SimdReal> f = touching_pair<true, SimdReal, SimdReal, SimdMask, SimdReal>(fp, p, &hist);
+    return touching_pair<true, SimdReal, SimdReal, SimdMask, SimdReal>(fp, p, &hist);
+}
+
+}  // namespace
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default"), noinline))
+#endif
+void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const PendingPair* q, int count,
+                        const PairTargets& to) {
+    Vec3T<SimdReal> hist;
+    const PairForce<SimdReal> f = pairs_in_lanes(fp, view, q, count, hist);
     // b's share is the opposite force (x + (-y) rounds as x - y) and its own torque
     const Vec3T<SimdReal> force_on_b = -f.force_on_a, torque_on_a = f.torque_on_a(), torque_on_b = f.torque_on_b();
     for (int l = 0; l < count; ++l) {
@@ -51,6 +62,21 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
             to.torque[j] = to.torque[j] + lane_of(torque_on_b, l);
             to.history[to.mirror[q[l].own]] = h;
         }
+    }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default"), noinline))
+#endif
+void pairs_into_slots_in_lanes(const ForceParams& fp, const ParticleView& view, const PendingPair* q, int count,
+                               const PairTargets& to, const int32_t* pair_slot, PairShare* slots) {
+    Vec3T<SimdReal> hist;
+    const PairForce<SimdReal> f = pairs_in_lanes(fp, view, q, count, hist);
+    for (int l = 0; l < count; ++l) {
+        slots[pair_slot[q[l].own]] = {lane_of(f.force_on_a, l), lane_of(f.n_cross_ft, l), f.arm_a[l], f.arm_b[l]};
+        const Vec3 h = lane_of(hist, l);
+        if (to.all_get || to.gets_forces(q[l].a)) to.history[q[l].own] = h;
+        if (to.all_get || to.gets_forces(q[l].b)) to.history[to.mirror[q[l].own]] = h;
     }
 }
 
