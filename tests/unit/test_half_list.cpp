@@ -21,6 +21,7 @@ using namespace hopper;
 namespace {
 
 using Friction = FeatureSet<true, false, Precision::Double>;
+using MixedFriction = FeatureSet<true, false, Precision::Mixed>;
 
 bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof(Vec3)) == 0; }
 
@@ -67,6 +68,7 @@ Pack random_pack() {
 }
 
 /// Each moving (owned) particle's sum by particle_forces over its own row, in place.
+template <class FS = Friction>
 void per_row_forces(const SimParams& prm, ParticleStore& p, ContactRows& rows, const uint8_t* owned) {
     const ParticleView view{p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(),
                             p.mass.data(), p.active.data(), p.id.data()};
@@ -75,7 +77,7 @@ void per_row_forces(const SimParams& prm, ParticleStore& p, ContactRows& rows, c
         if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
         const RowView row{rows.partner.data(), rows.history.data(), rows.row_start[i], 1,
                           static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
-        const ForceTorque ft = particle_forces<Friction>(fp, prm.funnel, true, view, i, row,
+        const ForceTorque ft = particle_forces<FS>(fp, prm.funnel, true, view, i, row,
                                                          WallHistoryView{&p.wall_history[i * kWallSlots], 1});
         p.force[i] = ft.force;
         p.torque[i] = ft.torque;
@@ -100,21 +102,69 @@ void expect_same_bits(const SimState& a, const SimState& b) {
 
 }  // namespace
 
+/// The half list on `threads` threads against every row for itself, over 3 steps (histories
+/// carried from step to step alike).
+template <class FS>
+void expect_half_list_equals_rows(const Pack& pack, int threads) {
+    SimState half = pack.state, reference = pack.state;
+    PairScratch scratch;
+    omp_set_num_threads(threads);
+    for (int step = 0; step < 3; ++step) {
+        compute_forces<FS>(pack.prm, true, half.particles, half.rows, scratch);
+        per_row_forces<FS>(pack.prm, reference.particles, reference.rows, nullptr);
+    }
+    omp_set_num_threads(1);
+    expect_same_bits(half, reference);
+}
+
 TEST(HalfList, EveryPairOnceGivesTheBitsOfEveryRowForItself) {
     const Pack pack = random_pack();
     ASSERT_EQ(pack.state.rows.mirror.size(), pack.state.rows.partner.size());
     ASSERT_GT(pack.state.rows.pairs, 2 * static_cast<int64_t>(pack.state.particles.size()));
-    SimState half = pack.state, reference = pack.state;
-    PairScratch scratch;
-    omp_set_num_threads(2);
-    for (int step = 0; step < 3; ++step) {  // histories carried from step to step alike
-        compute_forces<Friction>(pack.prm, true, half.particles, half.rows, scratch);
-        per_row_forces(pack.prm, reference.particles, reference.rows, nullptr);
+    // 1 thread: one block; 2 and 3: pairs crossing blocks (the lattice's layers are in index
+    // order), a middle block with both kinds
+    for (int threads = 1; threads <= 3; ++threads) {
+        SCOPED_TRACE(testing::Message() << threads << " threads");
+        expect_half_list_equals_rows<Friction>(pack, threads);
     }
-    omp_set_num_threads(1);
-    expect_same_bits(half, reference);
     // the glued particle gets no force; its partners feel it as a body of infinite mass
+    SimState half = pack.state;
+    PairScratch scratch;
+    compute_forces<Friction>(pack.prm, true, half.particles, half.rows, scratch);
     EXPECT_TRUE(same_bits(half.particles.force[7], pack.state.particles.force[7]));
+}
+
+TEST(HalfList, EveryParticleMovingAndMixedPrecisionAgreeToo) {
+    Pack pack = random_pack();
+    pack.state.particles.active[7] = pack.state.particles.active[23] = kMovingParticle;  // every one gets forces
+    for (int threads = 1; threads <= 2; ++threads) {
+        SCOPED_TRACE(testing::Message() << threads << " threads");
+        expect_half_list_equals_rows<Friction>(pack, threads);
+        expect_half_list_equals_rows<MixedFriction>(pack, threads);  // slots, not lanes
+    }
+}
+
+TEST(HalfList, TheFusedKickIsTheSecondHalfKickOfTheForces) {
+    const Pack pack = random_pack();
+    SimState fused = pack.state, apart = pack.state;
+    PairScratch scratch_fused, scratch_apart;
+    omp_set_num_threads(2);
+    forces_and_second_kick<Friction>(pack.prm, true, fused.particles, fused.rows, scratch_fused);
+    compute_forces<Friction>(pack.prm, true, apart.particles, apart.rows, scratch_apart);
+    omp_set_num_threads(1);
+    expect_same_bits(fused, apart);
+    ParticleStore& p = apart.particles;
+    int kicked = 0, moving = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        moving += p.active[i] == kMovingParticle;
+        if (p.active[i] == kMovingParticle)
+            second_half<Friction>(p.velocity[i], &p.omega[i], p.force[i], p.torque[i], p.mass[i], p.radius[i],
+                                  pack.prm.dt);
+        EXPECT_TRUE(same_bits(fused.particles.velocity[i], p.velocity[i])) << "velocity of " << i;
+        EXPECT_TRUE(same_bits(fused.particles.omega[i], p.omega[i])) << "spin of " << i;
+        kicked += !same_bits(p.velocity[i], pack.state.particles.velocity[i]);
+    }
+    EXPECT_EQ(kicked, moving) << "every moving particle, and only they, should have been kicked";
 }
 
 TEST(HalfList, GhostsAndRowsWithoutAHalfListAgreeToo) {
