@@ -49,19 +49,37 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
     const PairForce<SimdReal> f = pairs_in_lanes(fp, view, q, count, hist);
     // b's share is the opposite force (x + (-y) rounds as x - y) and its own torque
     const Vec3T<SimdReal> force_on_b = -f.force_on_a, torque_on_a = f.torque_on_a(), torque_on_b = f.torque_on_b();
+    // body a's sum stays in registers while the lanes' pairs are of its row (b > a is never
+    // the a held, so b's sums are read and written in memory)
+    int64_t a = q[0].a;
+    ForceTorque sum_a{to.force[a], to.torque[a]};
+    bool a_gets = to.all_get || to.gets_forces(a);
     for (int l = 0; l < count; ++l) {
-        const int64_t i = q[l].a, j = q[l].b;
+        if (q[l].a != a) {
+            if (a_gets) {
+                to.force[a] = sum_a.force;
+                to.torque[a] = sum_a.torque;
+            }
+            a = q[l].a;
+            sum_a = {to.force[a], to.torque[a]};
+            a_gets = to.all_get || to.gets_forces(a);
+        }
+        const int64_t b = q[l].b;
         const Vec3 h = lane_of(hist, l);
-        if (to.all_get || to.gets_forces(i)) {
-            to.force[i] = to.force[i] + lane_of(f.force_on_a, l);
-            to.torque[i] = to.torque[i] + lane_of(torque_on_a, l);
+        if (a_gets) {
+            sum_a.force = sum_a.force + lane_of(f.force_on_a, l);
+            sum_a.torque = sum_a.torque + lane_of(torque_on_a, l);
             to.history[q[l].own] = h;
         }
-        if (to.all_get || to.gets_forces(j)) {
-            to.force[j] = to.force[j] + lane_of(force_on_b, l);
-            to.torque[j] = to.torque[j] + lane_of(torque_on_b, l);
+        if (to.all_get || to.gets_forces(b)) {
+            to.force[b] = to.force[b] + lane_of(force_on_b, l);
+            to.torque[b] = to.torque[b] + lane_of(torque_on_b, l);
             to.history[to.mirror[q[l].own]] = h;
         }
+    }
+    if (a_gets) {
+        to.force[a] = sum_a.force;
+        to.torque[a] = sum_a.torque;
     }
 }
 
