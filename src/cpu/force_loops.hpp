@@ -15,9 +15,18 @@
 
 namespace hopper {
 
-/// compute_forces' scratch, kept between steps: per pair slot (ContactRows::pair_slot), the
-/// pair's share (zeros while it is open; in double only the pairs whose bodies' rows are summed
-/// by two threads); per thread, its touching pairs waiting for lanes.
+/// The share of one pair that both of its rows read, one cache line: the force on body a (b
+/// feels the opposite) and the torques' factors (PairForce): body k's torque is
+/// arm_k * (n x F_t), multiplied in the force scalar by the row that reads it.
+struct alignas(64) PairShare {
+    Vec3 force_on_a;
+    Vec3 n_cross_ft;
+    Real arm_a = 0, arm_b = 0;
+};
+
+/// compute_forces' scratch, kept between steps: in double, per thread, its touching pairs
+/// waiting for lanes; in the other modes per pair slot (ContactRows::pair_slot) the pair's
+/// share (zeros while it is open).
 struct PairScratch {
     std::vector<PairShare> pairs;
     std::vector<std::vector<PendingPair>> pending;
@@ -42,16 +51,21 @@ HOPPER_FORCE_INLINE void pair_into_slot(const ForceParams& fp, const ParticleVie
     if (b_gets) *mirror = h;
 }
 
+/// The second half kick of particle i from its stored force and torque.
+template <class FS>
+HOPPER_FORCE_INLINE void kick_second_half(const SimParams& prm, ParticleStore& p, int64_t i) {
+    constexpr bool kF = FS::kFriction;
+    second_half<FS>(p.velocity[i], kF ? &p.omega[i] : nullptr, p.force[i], kF ? p.torque[i] : Vec3{}, p.mass[i],
+                    p.radius[i], prm.dt);
+}
+
 /// Stores particle i's force and torque and, with kKick, gives it the second half kick
 /// (second_kick's, while its velocity is in cache: nothing else reads it until the next step).
 template <class FS, bool kKick>
 HOPPER_FORCE_INLINE void store_forces(const SimParams& prm, ParticleStore& p, int64_t i, const ForceTorque& out) {
-    constexpr bool kF = FS::kFriction;
     p.force[i] = out.force;
-    if constexpr (kF) p.torque[i] = out.torque;
-    if constexpr (kKick)
-        second_half<FS>(p.velocity[i], kF ? &p.omega[i] : nullptr, out.force, kF ? out.torque : Vec3{}, p.mass[i],
-                        p.radius[i], prm.dt);
+    if constexpr (FS::kFriction) p.torque[i] = out.torque;
+    if constexpr (kKick) kick_second_half<FS>(prm, p, i);
 }
 
 /// Adds particle i's wall terms to its sum of gravity and contacts.
@@ -108,30 +122,13 @@ void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactR
         return;
     }
     if constexpr (kF) {
-        scratch.pairs.resize(rows.pairs);
-        PairShare* pairs = scratch.pairs.data();
         const int64_t* row_start = rows.row_start.data();
-        const int64_t* first_pair = rows.first_pair.data();
-        const int32_t* slot = rows.pair_slot.data();
         const int64_t* mirror = rows.mirror.data();
         Vec3* history = rows.history.data();
-        // a torque is its factors' product in the force scalar, as touching_pair's
-        const auto torque = [](Real arm, const Vec3& n_cross_ft) {
-            using F = typename FS::ForceReal;
-            return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
-        };
-        const auto pair_into_its_slot = [&](int64_t i, int64_t k) {
-            const int64_t j = partner[k];
-            if (gets_forces(i) || gets_forces(j))
-                pair_into_slot<FS>(fp, view, i, j, gets_forces(i), gets_forces(j), &history[k], &history[mirror[k]],
-                                   pairs[slot[k]]);
-        };
         constexpr bool kInLanes = std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>;
         if constexpr (kInLanes) {
             // each thread sums its own block of rows as the pairs go by (pair_lanes.hpp), from
-            // gravity on; a pair whose body b is in a later block is computed first, into its
-            // slot, and added from there: to b's sum before any of b's own block, to a's after
-            // a's other pairs (partners are sorted, so such pairs are the last of a's row)
+            // gravity on
             scratch.gets.resize(n);
             uint8_t* gets = scratch.gets.data();
             int64_t getting = 0;
@@ -143,37 +140,49 @@ void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactR
                 p.torque[i] = Vec3{};
             }
             scratch.pending.resize(omp_get_max_threads());
-            const PairTargets to{history, mirror, gets, getting == n, p.force.data(), p.torque.data()};
 #pragma omp parallel
             {
                 const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
-                const int64_t begin = n * t / threads, end = n * (t + 1) / threads;
-                if (to.all_get) crossing_pairs_into_slots<true>(fp, view, rows, to, begin, end, scratch.pending[t], pairs);
-                else crossing_pairs_into_slots<false>(fp, view, rows, to, begin, end, scratch.pending[t], pairs);
-#pragma omp barrier
-                for (int64_t i = begin > 0 ? begin : end; i < end; ++i) {  // the first block: none
-                    if (!gets[i]) continue;
-                    for (int64_t k = row_start[i]; k < row_start[i + 1] && partner[k] < begin; ++k) {
-                        const PairShare& c = pairs[slot[k]];
-                        p.force[i] = p.force[i] + (-c.force_on_a);
-                        p.torque[i] = p.torque[i] + torque(c.arm_b, c.n_cross_ft);
-                    }
-                }
+                const PairTargets to{history, mirror,         gets,           getting == n, p.force.data(),
+                                     p.torque.data(), n * t / threads, n * (t + 1) / threads};
+                // a particle with a pair in another block is kicked after every block's loop:
+                // that block's thread reads its velocity and spin
+                const auto between_blocks = [&](int64_t i) {
+                    return row_start[i] < row_start[i + 1] &&
+                           (partner[row_start[i]] < to.begin || partner[row_start[i + 1] - 1] >= to.end);
+                };
                 const auto finish = [&](int64_t i) {
                     if (!gets[i]) return;
                     ForceTorque out{p.force[i], p.torque[i]};
-                    for (int64_t k = own_pairs_below(rows, i, end); k < row_start[i + 1]; ++k) {
-                        const PairShare& c = pairs[slot[k]];
-                        accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
-                    }
                     add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
-                    store_forces<FS, kKick>(prm, p, i, out);
+                    if (kKick && !between_blocks(i)) store_forces<FS, kKick>(prm, p, i, out);
+                    else store_forces<FS, false>(prm, p, i, out);
                 };
-                if (to.all_get) sum_rows_in_lanes<true>(fp, view, rows, to, begin, end, scratch.pending[t], finish);
-                else sum_rows_in_lanes<false>(fp, view, rows, to, begin, end, scratch.pending[t], finish);
+                if (to.all_get) sum_block_in_lanes<true>(fp, view, rows, to, scratch.pending[t], finish);
+                else sum_block_in_lanes<false>(fp, view, rows, to, scratch.pending[t], finish);
+                if (kKick && threads > 1) {
+#pragma omp barrier
+                    for (int64_t i = to.begin; i < to.end; ++i)
+                        if (gets[i] && between_blocks(i)) kick_second_half<FS>(prm, p, i);
+                }
             }
             return;
         }
+        scratch.pairs.resize(rows.pairs);
+        PairShare* pairs = scratch.pairs.data();
+        const int64_t* first_pair = rows.first_pair.data();
+        const int32_t* slot = rows.pair_slot.data();
+        // a torque is its factors' product in the force scalar, as touching_pair's
+        const auto torque = [](Real arm, const Vec3& n_cross_ft) {
+            using F = typename FS::ForceReal;
+            return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
+        };
+        const auto pair_into_its_slot = [&](int64_t i, int64_t k) {
+            const int64_t j = partner[k];
+            if (gets_forces(i) || gets_forces(j))
+                pair_into_slot<FS>(fp, view, i, j, gets_forces(i), gets_forces(j), &history[k], &history[mirror[k]],
+                                   pairs[slot[k]]);
+        };
         // every pair a row here uses into its slot; a's own pairs are its last entries
 #pragma omp parallel for schedule(static)
         for (int64_t i = 0; i < n; ++i)

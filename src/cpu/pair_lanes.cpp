@@ -53,7 +53,7 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
     // the a held, so b's sums are read and written in memory)
     int64_t a = q[0].a;
     ForceTorque sum_a{to.force[a], to.torque[a]};
-    bool a_gets = to.all_get || to.gets_forces(a);
+    bool a_gets = to.writes(a);
     for (int l = 0; l < count; ++l) {
         if (q[l].a != a) {
             if (a_gets) {
@@ -62,7 +62,7 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
             }
             a = q[l].a;
             sum_a = {to.force[a], to.torque[a]};
-            a_gets = to.all_get || to.gets_forces(a);
+            a_gets = to.writes(a);
         }
         const int64_t b = q[l].b;
         const Vec3 h = lane_of(hist, l);
@@ -71,7 +71,7 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
             sum_a.torque = sum_a.torque + lane_of(torque_on_a, l);
             to.history[q[l].own] = h;
         }
-        if (to.all_get || to.gets_forces(b)) {
+        if (to.writes(b)) {
             to.force[b] = to.force[b] + lane_of(force_on_b, l);
             to.torque[b] = to.torque[b] + lane_of(torque_on_b, l);
             to.history[to.mirror[q[l].own]] = h;
@@ -80,21 +80,6 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
     if (a_gets) {
         to.force[a] = sum_a.force;
         to.torque[a] = sum_a.torque;
-    }
-}
-
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("avx2", "default"), noinline))
-#endif
-void pairs_into_slots_in_lanes(const ForceParams& fp, const ParticleView& view, const PendingPair* q, int count,
-                               const PairTargets& to, const int32_t* pair_slot, PairShare* slots) {
-    Vec3T<SimdReal> hist;
-    const PairForce<SimdReal> f = pairs_in_lanes(fp, view, q, count, hist);
-    for (int l = 0; l < count; ++l) {
-        slots[pair_slot[q[l].own]] = {lane_of(f.force_on_a, l), lane_of(f.n_cross_ft, l), f.arm_a[l], f.arm_b[l]};
-        const Vec3 h = lane_of(hist, l);
-        if (to.all_get || to.gets_forces(q[l].a)) to.history[q[l].own] = h;
-        if (to.all_get || to.gets_forces(q[l].b)) to.history[to.mirror[q[l].own]] = h;
     }
 }
 
