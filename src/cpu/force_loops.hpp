@@ -59,8 +59,8 @@ HOPPER_FORCE_INLINE void kick_second_half(const SimParams& prm, ParticleStore& p
                     p.radius[i], prm.dt);
 }
 
-/// Stores particle i's force and torque and, with kKick, gives it the second half kick
-/// (second_kick's, while its velocity is in cache: nothing else reads it until the next step).
+/// Stores particle i's force and torque and, with kKick, gives it the second half kick while
+/// its velocity is in cache (for a particle whose velocity no pair still to come reads).
 template <class FS, bool kKick>
 HOPPER_FORCE_INLINE void store_forces(const SimParams& prm, ParticleStore& p, int64_t i, const ForceTorque& out) {
     p.force[i] = out.force;
@@ -117,7 +117,13 @@ void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactR
             ForceTorque out = weight<FS>(fp, view, i);
             for (int32_t e = 0; e < row.count; ++e) add<kF, S>(out, row_contribution<FS>(fp, view, i, row, e));
             add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
-            store_forces<FS, kKick>(prm, p, i, out);
+            store_forces<FS, false>(prm, p, i, out);
+        }
+        // the kicks after every row's sum: each row reads its partners' velocities and spins
+        if constexpr (kKick) {
+#pragma omp parallel for schedule(static)
+            for (int64_t i = 0; i < n; ++i)
+                if (gets_forces(i)) kick_second_half<FS>(prm, p, i);
         }
         return;
     }
@@ -212,8 +218,9 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
     forces<FS, false>(prm, baffle_closed, p, rows, scratch, owned);
 }
 
-/// A step's second half: the forces (forces), each particle's second half kick right after its
-/// own sum.
+/// A step's second half: the forces (forces) and each particle's second half kick: right
+/// after its own sum where its pairs were computed before (the half list), after every sum
+/// where each row computes its own pairs (they read the partners' velocities and spins).
 template <class FS>
 void forces_and_second_kick(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
                             PairScratch& scratch, const uint8_t* owned = nullptr) {

@@ -144,27 +144,41 @@ TEST(HalfList, EveryParticleMovingAndMixedPrecisionAgreeToo) {
     }
 }
 
-TEST(HalfList, TheFusedKickIsTheSecondHalfKickOfTheForces) {
-    const Pack pack = random_pack();
+/// forces_and_second_kick on 2 threads against compute_forces followed by second_half on
+/// each moving particle, with the rows' half list or without (each row its own pairs).
+template <class FS>
+void expect_fused_kick_equals_kick_after_forces(bool half_list) {
+    Pack pack = random_pack();
+    if (!half_list) {
+        pack.state.rows.mirror.clear();
+        pack.state.rows.pair_slot.clear();
+    }
     SimState fused = pack.state, apart = pack.state;
     PairScratch scratch_fused, scratch_apart;
     omp_set_num_threads(2);
-    forces_and_second_kick<Friction>(pack.prm, true, fused.particles, fused.rows, scratch_fused);
-    compute_forces<Friction>(pack.prm, true, apart.particles, apart.rows, scratch_apart);
+    forces_and_second_kick<FS>(pack.prm, true, fused.particles, fused.rows, scratch_fused);
+    compute_forces<FS>(pack.prm, true, apart.particles, apart.rows, scratch_apart);
     omp_set_num_threads(1);
-    expect_same_bits(fused, apart);
     ParticleStore& p = apart.particles;
     int kicked = 0, moving = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
+        EXPECT_TRUE(same_bits(fused.particles.force[i], p.force[i])) << "force on " << i;
         moving += p.active[i] == kMovingParticle;
         if (p.active[i] == kMovingParticle)
-            second_half<Friction>(p.velocity[i], &p.omega[i], p.force[i], p.torque[i], p.mass[i], p.radius[i],
-                                  pack.prm.dt);
+            second_half<FS>(p.velocity[i], &p.omega[i], p.force[i], p.torque[i], p.mass[i], p.radius[i],
+                            pack.prm.dt);
         EXPECT_TRUE(same_bits(fused.particles.velocity[i], p.velocity[i])) << "velocity of " << i;
         EXPECT_TRUE(same_bits(fused.particles.omega[i], p.omega[i])) << "spin of " << i;
         kicked += !same_bits(p.velocity[i], pack.state.particles.velocity[i]);
     }
     EXPECT_EQ(kicked, moving) << "every moving particle, and only they, should have been kicked";
+}
+
+TEST(HalfList, TheFusedKickIsTheSecondHalfKickOfTheForces) {
+    expect_fused_kick_equals_kick_after_forces<Friction>(true);
+    expect_fused_kick_equals_kick_after_forces<MixedFriction>(true);
+    expect_fused_kick_equals_kick_after_forces<Friction>(false);
+    expect_fused_kick_equals_kick_after_forces<FeatureSet<false, false, Precision::Double>>(false);
 }
 
 TEST(HalfList, GhostsAndRowsWithoutAHalfListAgreeToo) {
