@@ -8,8 +8,8 @@ namespace {
 
 /// The contacts of pairs q[0..count) (count <= kLanes), one per lane; spare lanes repeat the
 /// last pair. `hist` gets the histories.
-HOPPER_FORCE_INLINE PairForce<SimdReal> pairs_in_lanes(const ForceParams& fp, const ParticleView& view,
-                                                       const PendingPair* q, int count, Vec3T<SimdReal>& hist) {
+HOPPER_FORCE_INLINE PairForce<SimdReal> contacts_in_lanes(const ForceParams& fp, const ParticleView& view,
+                                                          const PendingPair* q, int count, Vec3T<SimdReal>& hist) {
     int64_t a[kLanes], b[kLanes];
     for (int l = 0; l < kLanes; ++l) {
         const PendingPair& pair = q[l < count ? l : count - 1];
@@ -34,7 +34,7 @@ HOPPER_FORCE_INLINE PairForce<SimdReal> pairs_in_lanes(const ForceParams& fp, co
     p.dist2 = norm2(p.d);
     const auto start = [q, count](int l) -> const Vec3& { return q[l < count ? l : count - 1].history; };
     hist = {SimdReal::from([&](int l) { return start(l).x; }), SimdReal::from([&](int l) { return start(l).y; }),
-                         SimdReal::from([&](int l) { return start(l).z; })};
+            SimdReal::from([&](int l) { return start(l).z; })};
     return touching_pair<true, SimdReal, SimdReal, SimdMask, SimdReal>(fp, p, &hist);
 }
 
@@ -46,23 +46,25 @@ __attribute__((target_clones("avx2", "default"), noinline))
 void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const PendingPair* q, int count,
                         const PairTargets& to) {
     Vec3T<SimdReal> hist;
-    const PairForce<SimdReal> f = pairs_in_lanes(fp, view, q, count, hist);
+    const PairForce<SimdReal> f = contacts_in_lanes(fp, view, q, count, hist);
     // b's share is the opposite force (x + (-y) rounds as x - y) and its own torque
     const Vec3T<SimdReal> force_on_b = -f.force_on_a, torque_on_a = f.torque_on_a(), torque_on_b = f.torque_on_b();
     // body a's sum stays in registers while the lanes' pairs are of its row (b > a is never
     // the a held, so b's sums are read and written in memory)
-    int64_t a = q[0].a;
-    ForceTorque sum_a{to.force[a], to.torque[a]};
-    bool a_gets = to.writes(a);
+    int64_t a = -1;
+    bool a_gets = false;
+    ForceTorque sum_a{};
+    const auto store_a = [&] {
+        if (!a_gets) return;
+        to.force[a] = sum_a.force;
+        to.torque[a] = sum_a.torque;
+    };
     for (int l = 0; l < count; ++l) {
         if (q[l].a != a) {
-            if (a_gets) {
-                to.force[a] = sum_a.force;
-                to.torque[a] = sum_a.torque;
-            }
+            store_a();
             a = q[l].a;
-            sum_a = {to.force[a], to.torque[a]};
             a_gets = to.writes(a);
+            if (a_gets) sum_a = {to.force[a], to.torque[a]};
         }
         const int64_t b = q[l].b;
         const Vec3 h = lane_of(hist, l);
@@ -77,10 +79,7 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
             to.history[to.mirror[q[l].own]] = h;
         }
     }
-    if (a_gets) {
-        to.force[a] = sum_a.force;
-        to.torque[a] = sum_a.torque;
-    }
+    store_a();
 }
 
 }  // namespace hopper
