@@ -81,15 +81,15 @@ HOPPER_FORCE_INLINE void add_walls(const ForceParams& fp, const FunnelGeometry& 
 }
 
 /// Contact, wall and gravity forces on every moving particle (a glued one needs none), and with
-/// kKick the second half kick. With friction each pair is computed once, into its slot of the
-/// half list (ContactRows::pair_slot), and its history written to the rows that use it; then
-/// each particle sums gravity, its entries in partner order (each from its pair's slot) and its
-/// walls: the same contributions in the same order as particle_forces, so the same bits
-/// (docs/architecture.md "Deterministic"). In double, touching pairs and wall contacts are
-/// evaluated kLanes at a time (pair_lanes.hpp, wall_lanes.hpp). Without friction (or rows
-/// without a half list) every row computes its own entries. Each loop iteration writes only its
-/// own particle's sums, its own slots and the history copies of the pairs it owns: no atomics.
-/// With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
+/// kKick the second half kick. With friction each pair is computed once (a half list,
+/// ContactRows::mirror) and its history written to the rows that use it; each particle's sum
+/// takes gravity, its entries in partner order and its walls: the same contributions in the
+/// same order as particle_forces, so the same bits (docs/architecture.md "Deterministic"). In
+/// double each thread sums its block of rows as the pairs go by, kLanes touching pairs at a
+/// time (pair_lanes.hpp), writing only its block's sums and history copies; in the other modes
+/// each pair goes into its slot (ContactRows::pair_slot) and each particle sums its row from
+/// the slots. Without friction (or rows without a half list) every row computes its own
+/// entries. No atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
 template <class FS, bool kKick>
 void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows, PairScratch& scratch,
             const uint8_t* owned) {
@@ -154,7 +154,7 @@ void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactR
                 // a particle with a pair in another block is kicked after every block's loop:
                 // that block's thread reads its velocity and spin
                 const auto between_blocks = [&](int64_t i) {
-                    return row_start[i] < row_start[i + 1] &&
+                    return threads > 1 && row_start[i] < row_start[i + 1] &&
                            (partner[row_start[i]] < to.begin || partner[row_start[i + 1] - 1] >= to.end);
                 };
                 const auto finish = [&](int64_t i) {
@@ -183,27 +183,31 @@ void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactR
             using F = typename FS::ForceReal;
             return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
         };
-        const auto pair_into_its_slot = [&](int64_t i, int64_t k) {
-            const int64_t j = partner[k];
-            if (gets_forces(i) || gets_forces(j))
-                pair_into_slot<FS>(fp, view, i, j, gets_forces(i), gets_forces(j), &history[k], &history[mirror[k]],
-                                   pairs[slot[k]]);
-        };
         // every pair a row here uses into its slot; a's own pairs are its last entries
 #pragma omp parallel for schedule(static)
-        for (int64_t i = 0; i < n; ++i)
-            for (int64_t k = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]); k < row_start[i + 1]; ++k)
-                pair_into_its_slot(i, k);
+        for (int64_t i = 0; i < n; ++i) {
+            const bool a_gets = gets_forces(i);
+            for (int64_t k = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]); k < row_start[i + 1]; ++k) {
+                const int64_t j = partner[k];
+                const bool b_gets = gets_forces(j);
+                if (a_gets || b_gets)
+                    pair_into_slot<FS>(fp, view, i, j, a_gets, b_gets, &history[k], &history[mirror[k]], pairs[slot[k]]);
+            }
+        }
         // then each particle's sum in partner order: the pairs it is body b of (the opposite
         // force, b's torque; x - y and x + (-y) round alike), then its own
 #pragma omp parallel for schedule(static)
         for (int64_t i = 0; i < n; ++i) {
             if (!gets_forces(i)) continue;
             ForceTorque out = weight<FS>(fp, view, i);
-            for (int64_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+            const int64_t first = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]);
+            for (int64_t k = row_start[i]; k < first; ++k) {
                 const PairShare& c = pairs[slot[k]];
-                if (partner[k] < i) accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
-                else accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
+                accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
+            }
+            for (int64_t k = first; k < row_start[i + 1]; ++k) {
+                const PairShare& c = pairs[slot[k]];
+                accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
             }
             add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
             store_forces<FS, kKick>(prm, p, i, out);

@@ -1,5 +1,4 @@
 #pragma once
-#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -68,23 +67,22 @@ template <bool kAllGet>
 class PairQueue {
 public:
     PairQueue(const ParticleView& view, const ContactRows& rows, const PairTargets& to)
-        : m_partner(rows.partner.data()), m_mirror(to.mirror), m_active(view.active), m_gets(to.gets),
-          m_x(view.x), m_radius(view.radius), m_history(to.history) {}
+        : m_view(view), m_partner(rows.partner.data()), m_mirror(to.mirror), m_gets(to.gets), m_history(to.history) {}
 
     /// Row a's own entries [begin, end) (partners above a); with kPartnersHere their partners
     /// are in the block too, else in a later one (their sides are not written here). Appends
     /// to pending[queued...] (room for end - begin more) and returns the new count.
     template <bool kPartnersHere>
     HOPPER_FORCE_INLINE int64_t own(int64_t a, int64_t begin, int64_t end, PendingPair* pending, int64_t queued) const {
-        const bool a_gets = kAllGet || m_gets[a] != 0, a_active = kAllGet || m_active[a] != 0;
-        const Vec3 xa = m_x[a];
-        const Real ra = m_radius[a];
+        const bool a_gets = kAllGet || m_gets[a] != 0, a_active = kAllGet || m_view.active[a] != 0;
+        const Vec3 xa = m_view.x[a];
+        const Real ra = m_view.radius[a];
         for (int64_t k = begin; k < end; ++k) {
             const int64_t j = m_partner[k], k_mirror = m_mirror[k];
             const bool b_gets = kPartnersHere && (kAllGet || m_gets[j] != 0);
             if (!a_gets && !b_gets) continue;
-            const bool b_active = kAllGet || m_active[j] != 0;
-            const bool touches = a_active & b_active & !spheres_apart<Real>(norm2(xa - m_x[j]), ra + m_radius[j]);
+            const bool b_active = kAllGet || m_view.active[j] != 0;
+            const bool touches = a_active & b_active & !spheres_apart<Real>(norm2(xa - m_view.x[j]), ra + m_view.radius[j]);
             pending[queued] = {static_cast<int32_t>(a), static_cast<int32_t>(j), k, m_history[a_gets ? k : k_mirror]};
             queued += touches;
             if (a_gets) m_history[k] = Vec3{};
@@ -97,12 +95,12 @@ public:
     /// b's side is written here.
     int64_t partners(int64_t b, int64_t begin, int64_t end, PendingPair* pending, int64_t queued) const {
         if (!kAllGet && m_gets[b] == 0) return queued;
-        const Vec3 xb = m_x[b];
-        const Real rb = m_radius[b];
+        const Vec3 xb = m_view.x[b];
+        const Real rb = m_view.radius[b];
         for (int64_t k = begin; k < end; ++k) {
             const int64_t a = m_partner[k];
-            const bool touches = (kAllGet || (m_active[a] != 0 && m_active[b] != 0)) &&
-                                 !spheres_apart<Real>(norm2(m_x[a] - xb), m_radius[a] + rb);
+            const bool touches = (kAllGet || (m_view.active[a] != 0 && m_view.active[b] != 0)) &&
+                                 !spheres_apart<Real>(norm2(m_view.x[a] - xb), m_view.radius[a] + rb);
             pending[queued] = {static_cast<int32_t>(a), static_cast<int32_t>(b), m_mirror[k], m_history[k]};
             queued += touches;
             m_history[k] = Vec3{};
@@ -111,12 +109,10 @@ public:
     }
 
 private:
+    const ParticleView m_view;
     const int32_t* m_partner;
     const int64_t* m_mirror;
-    const uint8_t* m_active;
     const uint8_t* m_gets;
-    const Vec3* m_x;
-    const Real* m_radius;
     Vec3* m_history;
 };
 

@@ -157,7 +157,7 @@ struct PairForce {
 };
 
 /// Whether spheres whose centres are dist2 apart squared, radii summing to sum_r, are apart:
-/// every pair's contact test (pair_force; the CPU's pair queue, cpu/pair_lanes.cpp).
+/// every pair's contact test (pair_force; the CPU's pair queue, cpu/pair_lanes.hpp).
 template <class S>
 HOPPER_HD inline bool spheres_apart(Scalar<S> dist2, Scalar<S> sum_r) {
     return dist2 >= sum_r * sum_r;
