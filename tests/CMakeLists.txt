@@ -175,6 +175,7 @@ if(HOPPER_PYTHON)
   hopper_tool_test(tools_render_draws_the_grains_where_they_are render)
   hopper_tool_test(tools_packing_counts_a_known_lattice packing)
   hopper_tool_test(tools_time_limit_recensors_as_a_shorter_limit_would time_limit)
+  hopper_tool_test(tools_ladder_picks_the_softest_agreeing_setting ladder)
   # the two-population model: known parameters recovered, verdicts, a broken estimator caught
   add_test(NAME tools_mixture_recovers_known_populations
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py

@@ -93,6 +93,7 @@ struct SceneDesc {
     // settle
     Real settle_kinetic_energy = 0;  ///< threshold per particle [J]; 0 = derived default
     Real settle_max_time = 2.0;      ///< settle time limit [s]
+    Real settle_open_at = 0;         ///< open at this time since the pour began [s]; 0: the rules above
 
     // discharge
     Real exit_depth = 1e-3;      ///< a particle is out when its centre is this far below z = 0

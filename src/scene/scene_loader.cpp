@@ -304,10 +304,13 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     YamlSection settle = top.section("settle");
     s.settle_kinetic_energy = settle.number("kinetic_energy", -1);
     s.settle_max_time = settle.number("max_time", s.settle_max_time);
+    s.settle_open_at = settle.number("open_at", s.settle_open_at);
     settle.reject_unknown_keys();
     if (s.settle_kinetic_energy < 0)  // default: mean speed 1 mm/s, ~1 % of sqrt(g d)
         s.settle_kinetic_energy = 0.5 * s.particle_mass() * 1e-6;
     require(s.settle_max_time > 0, settle, "max_time", "must be positive (seconds)");
+    require(s.settle_open_at >= 0, settle, "open_at",
+            "must be >= 0 (seconds since the pour began; 0 = the kinetic-energy rule)");
 
     YamlSection dis = top.section("discharge");
     s.exit_depth = dis.length("exit_depth", 1 * s.diameter);

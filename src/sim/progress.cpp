@@ -32,7 +32,9 @@ void ProgressLine::print(const StageState& s, const Observation& obs) {
     const double dt = m_scene.time_step, t = s.counters.step * dt;
     // simulated time left at most: the limits of the stages still ahead
     double left = 0;
-    if (s.stage == Stage::Settle || s.stage == Stage::Pour)
+    if ((s.stage == Stage::Settle || s.stage == Stage::Pour) && m_scene.settle_open_at > 0)
+        left += std::max(m_scene.settle_open_at - t, 0.0);
+    else if (s.stage == Stage::Settle || s.stage == Stage::Pour)
         left += m_scene.settle_max_time - (s.pour_end_step >= 0 ? t - s.pour_end_step * dt : 0);
     if (m_scene.run_discharge && s.stage != Stage::Done)
         left += m_scene.discharge_time_limit - (s.open_step >= 0 ? t - s.open_step * dt : 0);

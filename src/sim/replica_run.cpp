@@ -47,6 +47,7 @@ StageRules make_stage_rules(const SceneDesc& scene, const SimParams& params) {
     r.pour_clear_height = Pourer(scene, 0).clear_height();
     r.settle_kinetic_energy = scene.settle_kinetic_energy;
     r.settle_max_time = scene.settle_max_time;
+    r.open_at = scene.settle_open_at;
     r.clog_window = scene.clog_window;
     r.clog_speed = scene.clog_speed;
     r.rest_window = scene.rest_window;

@@ -48,6 +48,7 @@ struct StageRules {
     Real pour_clear_height = 0;      ///< the next layer enters once every centre is below this
     Real settle_kinetic_energy = 0;  ///< per particle [J]
     Real settle_max_time = 0;
+    Real open_at = 0;                ///< fixed opening, time since the pour began [s] (0: off)
     Real clog_window = 0;
     Real clog_speed = 0;
     Real rest_window = 0;      ///< the early clog rule: no exit for this long ...
@@ -83,7 +84,7 @@ struct StageDecision {
 
 /// One check of the stage machine, from totals over the whole replica (all ranks): pour
 /// (insert the next layer when the plane is clear) -> settle (kinetic energy per particle below
-/// the threshold, or the time limit) -> discharge until the first clog (no exit for clog_window
+/// the threshold, or the time limit; or, with open_at, a fixed time since the pour began) -> discharge until the first clog (no exit for clog_window
 /// and everything near the orifice slower than clog_speed; or, earlier, no exit for rest_window
 /// and everything there slower than rest_speed), the funnel empties, or the time limit. `layers_left` counts the pour layers not yet inserted. The CPU stage machine and the
 /// CUDA backend's device-side one both call this, so they take the same decisions.
@@ -114,8 +115,10 @@ HOPPER_HD inline StageDecision stage_update(const StageRules& r, StageState& s,
         case Stage::Settle: {
             const Real energy = static_cast<Real>(o.kinetic_energy) * r.energy_unit;
             const bool calm = o.active > 0 && energy / o.active < r.settle_kinetic_energy;
-            const bool limit = (step - s.pour_end_step) * r.dt >= r.settle_max_time;
-            if (!calm && !limit) break;
+            // a fixed pile-formation time (the original study's protocol) replaces both rules
+            const bool due = r.open_at > 0 ? step * r.dt >= r.open_at
+                                           : calm || (step - s.pour_end_step) * r.dt >= r.settle_max_time;
+            if (!due) break;
             s.settled = calm;
             if (r.run_discharge) open();
             else finish(EndReason::StagesDone);

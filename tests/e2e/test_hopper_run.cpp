@@ -82,6 +82,19 @@ TEST(HopperRun, TinyHopperPoursSettlesOpensAndClogs) {
     EXPECT_EQ(static_cast<int64_t>(f.state.particles.size()) - below, s.count - r.avalanche_size);
 }
 
+TEST(HopperRun, FixedOpeningTimeOutlastsTheSettleRules) {
+    SceneDesc s = tiny();
+    const ReplicaResult ruled = run_replica(s).result;
+    // beyond what the kinetic-energy rule and settle.max_time (0.3 s) would allow
+    s.settle_open_at = ruled.pour_time + s.settle_max_time + 0.05;
+    const ReplicaResult fixed = run_replica(s).result;
+    EXPECT_EQ(fixed.pour_time, ruled.pour_time);  // the pour is the same
+    const Real opened = fixed.pour_time + fixed.settle_time;
+    EXPECT_GE(opened, s.settle_open_at - 1e-12);
+    EXPECT_LT(opened, s.settle_open_at + s.check_every * s.time_step + 1e-12);  // at the first check
+    EXPECT_TRUE(fixed.settled);  // the pile had calmed by then: the rule held at the opening
+}
+
 TEST(HopperRun, SameSeedTwiceIsBitwiseIdentical) {
     const SceneDesc s = tiny();
     expect_identical(run_replica(s), run_replica(s));

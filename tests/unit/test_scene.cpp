@@ -91,6 +91,12 @@ TEST(Scene, FrictionCapIsTotalOrSpring) {
     EXPECT_TRUE(make_sim_params(s).particle_wall.cap_spring_only);
 }
 
+TEST(Scene, FixedOpeningTimeIsNonNegative) {
+    expect_error(kBase + "settle:\n  open_at: -1\n", 10, "settle.open_at: must be >= 0");
+    EXPECT_EQ(parse_scene(kBase, "<t>").settle_open_at, 0) << "the kinetic-energy rule by default";
+    EXPECT_EQ(parse_scene(kBase + "settle:\n  open_at: 1.0\n", "<t>").settle_open_at, 1.0);
+}
+
 TEST(Scene, CylinderWallSpeedIsSlowAndReachesTheGeometry) {
     expect_error(replace(kBase, "  orifice_diameter: 3 d", "  orifice_diameter: 3 d\n  cylinder_wall_speed: 2"), 7,
                  "funnel.cylinder_wall_speed: must be at most 1 m/s");

@@ -108,3 +108,56 @@ TEST(StageMachine, TimeLimitCensorsAFlowThatNeverRests) {
     EXPECT_EQ(run_checks(r, s, 1000, 2000, [](int64_t) { return 0.05; }), 1500);
     EXPECT_EQ(s.reason, EndReason::TimeLimit);
 }
+
+namespace {
+
+/// A settling replica whose pour ended at step 200; checks every 10 steps from step 200 with the
+/// pile's kinetic energy per particle energy(step) [units of 1 J]; returns the opening step or -1.
+template <class Energy>
+int64_t opening_step(const StageRules& r, StageState& s, Energy energy) {
+    s.stage = Stage::Settle;
+    s.pour_end_step = 200;
+    for (int64_t step = 200; step <= 5000; step += 10) {
+        s.counters.step = step;
+        Observation o;
+        o.active = o.in_funnel = 100;
+        o.kinetic_energy = energy(step) * o.active;
+        stage_update(r, s, o, 0);
+        if (s.stage == Stage::Discharge) return step;
+    }
+    return -1;
+}
+
+StageRules settle_rules(Real open_at) {
+    StageRules r = rules(true);
+    r.energy_unit = 1;
+    r.settle_kinetic_energy = 5;  // calm below 5 J per particle
+    r.settle_max_time = 1.0;
+    r.open_at = open_at;
+    return r;
+}
+
+}  // namespace
+
+TEST(StageMachine, SettleOpensOnceThePileIsCalmOrAtItsTimeLimit) {
+    StageState calm;
+    EXPECT_EQ(opening_step(settle_rules(0), calm, [](int64_t step) { return step < 700 ? 10 : 1; }), 700);
+    EXPECT_TRUE(calm.settled);
+    StageState restless;
+    EXPECT_EQ(opening_step(settle_rules(0), restless, [](int64_t) { return 10; }), 1200);  // 1 s after the pour
+    EXPECT_FALSE(restless.settled);
+}
+
+TEST(StageMachine, FixedOpeningTimeReplacesTheSettleRules) {
+    // 2 s after the pour began (step 0), whether the pile calmed long before or never did
+    StageState calm;
+    EXPECT_EQ(opening_step(settle_rules(2.0), calm, [](int64_t step) { return step < 700 ? 10 : 1; }), 2000);
+    EXPECT_TRUE(calm.settled);  // the row still says whether the kinetic-energy rule held
+    EXPECT_EQ(calm.open_step, 2000);
+    StageState restless;
+    EXPECT_EQ(opening_step(settle_rules(2.0), restless, [](int64_t) { return 10; }), 2000);
+    EXPECT_FALSE(restless.settled);
+    // a pour that outlasts the fixed time opens at the first settle check
+    StageState late;
+    EXPECT_EQ(opening_step(settle_rules(0.1), late, [](int64_t) { return 10; }), 200);
+}
