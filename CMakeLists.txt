@@ -110,6 +110,7 @@ set(HOPPER_CORE_SOURCES
   src/study/study.cpp
   src/study/wall_time_budget.cpp
   src/io/study_file.cpp
+  src/io/study_merge.cpp
   src/sim/pour.cpp
   src/sim/replica_run.cpp
   src/sim/pool_key.cpp
@@ -128,8 +129,17 @@ set(HOPPER_CORE_SOURCES
   src/decomposition/halo_plan.cpp
 )
 list(TRANSFORM HOPPER_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+# the build's identity (version and source commit), refreshed at every build
+set(HOPPER_BUILD_ID_SOURCE ${CMAKE_BINARY_DIR}/generated/build_id.cpp)
+add_custom_target(hopper_build_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${HOPPER_BUILD_ID_SOURCE}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${HOPPER_BUILD_ID_SOURCE}
+  COMMENT "hopper: build id")
+list(APPEND HOPPER_CORE_SOURCES ${HOPPER_BUILD_ID_SOURCE})
 function(hopper_core_library name)
   add_library(${name} STATIC ${HOPPER_CORE_SOURCES})
+  add_dependencies(${name} hopper_build_id)
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
   if(HOPPER_WITH_MPI)
     target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/mpi/mpi_comm.cpp)
@@ -141,7 +151,6 @@ function(hopper_core_library name)
     target_compile_definitions(${name} PUBLIC HOPPER_WITH_METIS)
     target_link_libraries(${name} PUBLIC ${METIS_LIBRARY})
   endif()
-  target_compile_definitions(${name} PUBLIC HOPPER_VERSION="${PROJECT_VERSION}")
   target_include_directories(${name} SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
   target_link_libraries(${name} PUBLIC OpenMP::OpenMP_CXX yaml-cpp fmt::fmt CLI11::CLI11
                                        ${HDF5_C_LIBRARIES})
@@ -170,7 +179,8 @@ endif()
 
 # the command line: its commands sit in the program, not in the library the tests link
 add_executable(hopper src/app/main.cpp src/app/run_command.cpp src/app/info_command.cpp
-               src/app/bench_command.cpp src/app/accuracy_bench.cpp src/app/study_command.cpp)
+               src/app/bench_command.cpp src/app/accuracy_bench.cpp src/app/study_command.cpp
+               src/app/merge_command.cpp)
 target_link_libraries(hopper PRIVATE hopper_core)
 
 # cmake --install build [--prefix /usr/local]: the program (bin/), the analysis tools with

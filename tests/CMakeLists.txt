@@ -187,6 +187,12 @@ if(HOPPER_PYTHON)
                    $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}/input/studies/smoke.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/study_resume)
   set_tests_properties(study_smoke_resume PROPERTIES LABELS e2e)
+  # the smoke study as 3 shards, merged: the rows of the whole run; what merge refuses
+  add_test(NAME study_shards_merge_to_the_whole_run
+           COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/study_shards.py
+                   $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}/input/studies/smoke.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/study_shards)
+  set_tests_properties(study_shards_merge_to_the_whole_run PROPERTIES LABELS e2e)
   if(HOPPER_WITH_MPI)
     # replicas dealt out over 2 ranks (each its own pool), rank files, a study over ranks
     hopper_script_test(mpi_ensemble_over_ranks mpi mpi/ensemble_over_ranks.cmake)

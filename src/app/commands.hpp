@@ -56,8 +56,19 @@ struct StudyOptions {
     double progress_every = 30;   ///< seconds between progress reports
     double wall_time = 0;         ///< seconds this run may take (0: no limit); see WallTimeBudget
     bool quiet = false;
+    bool accept_build = false;    ///< continue a results file written by another build
+    int shard = 0;                ///< run only the replica indices r with r mod shards == shard
+    int shards = 1;
 };
 int study_command(const StudyOptions& options);
+
+struct MergeOptions {
+    std::string out;
+    std::vector<std::string> inputs;
+    bool accept_build = false;  ///< inputs written by different builds
+    bool overwrite = false;
+};
+int merge_command(const MergeOptions& options);
 
 /// Sets the OpenMP thread count (0 keeps the default).
 void set_threads(int threads);

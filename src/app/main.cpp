@@ -6,14 +6,36 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "core/build_id.hpp"
 #include "core/error.hpp"
 
 using namespace hopper;
 
+namespace {
+
+/// "k/K" with 0 <= k < K; false if it is not.
+bool parse_shard(const std::string& text, int& shard, int& shards) {
+    const std::size_t slash = text.find('/');
+    try {
+        std::size_t used_k = 0, used_n = 0;
+        if (slash != std::string::npos) {
+            shard = std::stoi(text.substr(0, slash), &used_k);
+            shards = std::stoi(text.substr(slash + 1), &used_n);
+        }
+        if (slash != std::string::npos && used_k == slash && used_n == text.size() - slash - 1 &&
+            shards >= 1 && shard >= 0 && shard < shards)
+            return true;
+    } catch (const std::exception&) {
+    }
+    return false;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     CLI::App app{"hopper: DEM simulation of granular discharge and clogging in 3-D funnels"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "hopper " HOPPER_VERSION);
+    app.set_version_flag("--version", build_id());
 
     RunOptions run;
     CLI::App* run_cmd = app.add_subcommand("run", "run one replica of a scene: pour, settle, open, "
@@ -115,6 +137,26 @@ int main(int argc, char** argv) {
         ->transform(CLI::AsNumberWithUnit(std::map<std::string, double>{{"s", 1}, {"m", 60}, {"h", 3600}}))
         ->check(CLI::PositiveNumber);
     study_cmd->add_flag("--quiet,-q", study.quiet, "no progress reports");
+    study_cmd->add_flag("--accept-build", study.accept_build,
+                        "continue a results file written by another build of hopper (for a change "
+                        "proven not to move any trajectory); the file lists every build that wrote rows");
+
+    std::string shard;
+    study_cmd->add_option("--shard", shard,
+                          "k/K: run only the replica indices r with r mod K = k, into a results file "
+                          "of its own (default <study name>.shard-k-of-K.h5); hopper merge joins them");
+
+    MergeOptions merge;
+    CLI::App* merge_cmd = app.add_subcommand(
+        "merge", "join results files of one study (shards, or runs on separate machines) into "
+                 "one: the file one uninterrupted run gives");
+    merge_cmd->add_option("out", merge.out, "the merged results file")->required();
+    merge_cmd->add_option("inputs", merge.inputs, "results files of the same study")->required()
+        ->check(CLI::ExistingFile);
+    merge_cmd->add_flag("--accept-build", merge.accept_build,
+                        "join files written by different builds (for a change proven not to move any "
+                        "trajectory); the merged file lists every build");
+    merge_cmd->add_flag("--overwrite", merge.overwrite, "replace the output if it exists");
 
     CLI11_PARSE(app, argc, argv);
     try {
@@ -124,7 +166,15 @@ int main(int argc, char** argv) {
         }
         if (*info_cmd) return info_command(info_scene);
         if (*bench_cmd) return bench_command(bench);
-        if (*study_cmd) return study_command(study);
+        if (*study_cmd) {
+            if (!shard.empty() && !parse_shard(shard, study.shard, study.shards)) {
+                std::fprintf(stderr, "error: --shard %s: expected k/K with 0 <= k < K (e.g. 0/4)\n",
+                             shard.c_str());
+                return kExitUsage;
+            }
+            return study_command(study);
+        }
+        if (*merge_cmd) return merge_command(merge);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return kExitScene;

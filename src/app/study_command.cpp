@@ -11,6 +11,7 @@
 
 #include "app/commands.hpp"
 #include "backends/backend_factory.hpp"
+#include "core/build_id.hpp"
 #include "core/error.hpp"
 #include "io/pool_image_file.hpp"
 #include "io/study_file.hpp"
@@ -48,8 +49,10 @@ void install_suspend_handlers() {
 /// with censored replicas also the mean that counts their escapes (censored_mean).
 class StudyProgress {
 public:
-    StudyProgress(const StudyDesc& st, const std::vector<ReplicaResult>& known)
-        : m_study(st), m_start(Clock::now()), m_known_at_start(known.size()) {}
+    /// `per_configuration`: the replicas of each configuration this run is to make (a shard's).
+    StudyProgress(const StudyDesc& st, const std::vector<ReplicaResult>& known, int64_t per_configuration)
+        : m_study(st), m_start(Clock::now()), m_known_at_start(known.size()),
+          m_per_configuration(per_configuration) {}
 
     void report(const std::vector<ReplicaResult>& rows) const {
         const double hours = std::chrono::duration<double>(Clock::now() - m_start).count() / 3600;
@@ -73,7 +76,7 @@ public:
                 x.s2 += static_cast<double>(r.avalanche_size) * r.avalanche_size;
             }
         }
-        const int64_t total = m_study.replicas * static_cast<int64_t>(m_study.configurations.size());
+        const int64_t total = m_per_configuration * static_cast<int64_t>(m_study.configurations.size());
         const int64_t left = total - static_cast<int64_t>(rows.size());
         fmt::print(stderr, "study {}: {} of {} replicas, {:.0f} replicas/hour, ETA {}\n",
                    m_study.path, rows.size(), total, rate,
@@ -92,7 +95,7 @@ public:
                                    "the clogged alone", all.mean, all.error, mean);
             }
             fmt::print(stderr, "  [{}] {}: {} / {}, <s> = {} ({} censored)\n", c.index, c.label,
-                       x.done, m_study.replicas, mean, x.censored);
+                       x.done, m_per_configuration, mean, x.censored);
         }
     }
 
@@ -100,6 +103,7 @@ private:
     const StudyDesc& m_study;
     Clock::time_point m_start;
     std::size_t m_known_at_start;
+    int64_t m_per_configuration;
 };
 
 }  // namespace
@@ -107,8 +111,10 @@ private:
 int study_command(const StudyOptions& o) {
     set_threads(o.threads);
     const StudyDesc st = load_study(o.study);
-    const std::string out =
-        o.out.empty() ? std::filesystem::path(o.study).stem().string() + ".h5" : o.out;
+    const std::string stem = std::filesystem::path(o.study).stem().string();
+    const std::string out = !o.out.empty() ? o.out
+                            : o.shards > 1 ? fmt::format("{}.shard-{}-of-{}.h5", stem, o.shard, o.shards)
+                                           : stem + ".h5";
     const Comm& comm = world_comm();
     const BackendKind kind = parse_backend(o.backend);
     if (kind == BackendKind::Cuda && cuda_device_count() == 0)
@@ -125,8 +131,9 @@ int study_command(const StudyOptions& o) {
                 break;
             }
         }
-    StudyFile file(out, st, comm.rank(), writer);
-    StudyProgress progress(st, file.rows());
+    StudyFile file(out, st, comm.rank(), writer, 5.0, o.accept_build);
+    const int64_t per_configuration = (st.replicas - o.shard + o.shards - 1) / o.shards;
+    StudyProgress progress(st, file.rows(), per_configuration);
     if (writer && !file.rows().empty())
         fmt::print(stderr, "resuming {}: {} replicas already done\n", out, file.rows().size());
 
@@ -154,10 +161,11 @@ int study_command(const StudyOptions& o) {
     std::vector<std::string> group_order;
     std::map<const SceneDesc*, int> config_of;
     int64_t index = 0;
+    for (const StudyConfiguration& c : st.configurations) config_of[&c.scene] = c.index;
     for (int64_t r = 0; r < st.replicas; ++r) {
+        if (r % o.shards != o.shard) continue;  // another shard's replica
         for (const StudyConfiguration& c : st.configurations) {
-            config_of[&c.scene] = c.index;
-            const int64_t dealt = pack_groups > 0 ? r : index;
+            const int64_t dealt = pack_groups > 0 ? r / o.shards : index;
             ++index;
             if (dealt % comm.size() != comm.rank()) continue;
             if (file.done(c.index, r)) continue;
@@ -173,7 +181,8 @@ int study_command(const StudyOptions& o) {
     // replicas in flight saved by a suspended run of this study on this rank
     const std::string inflight = fmt::format("{}.rank{}.inflight.h5", out, comm.rank());
     auto fingerprint = [&](const std::string& key) {
-        return fmt::format("study {:016x}, backend {}, pool {}", file.study_hash(), o.backend, key);
+        return fmt::format("study {:016x}, {}, backend {}, pool {}", file.study_hash(), build_id(),
+                           o.backend, key);
     };
     std::optional<PoolImage> saved;
     std::string saved_key;
@@ -243,13 +252,14 @@ int study_command(const StudyOptions& o) {
     }
     if (!writer) file.finish();
     comm.barrier();  // every rank's journal is complete
-    const int64_t total = st.replicas * static_cast<int64_t>(st.configurations.size());
+    const int64_t total = per_configuration * static_cast<int64_t>(st.configurations.size());
     if (writer) {
         file.finish();
         if (!o.quiet) progress.report(file.rows());
         if (!suspended)
-            fmt::print("study done: {} configurations x {} replicas; results in {}\n",
-                       st.configurations.size(), st.replicas, out);
+            fmt::print("study done: {} configurations x {} replicas{}; results in {}\n",
+                       st.configurations.size(), per_configuration,
+                       o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : "", out);
     }
     if (!suspended) return kExitOk;
     if (writer)

@@ -81,6 +81,12 @@ std::string h5_read_string_attribute(hid_t obj, const std::string& name) {
     return out;
 }
 
+bool h5_has_attribute(hid_t obj, const std::string& name) {
+    const htri_t exists = H5Aexists(obj, name.c_str());
+    h5_check(exists < 0 ? -1 : 0, name);
+    return exists > 0;
+}
+
 namespace {
 template <class T>
 void write_scalar_attribute(hid_t obj, const std::string& name, hid_t type, T value) {

@@ -36,6 +36,7 @@ bool h5_exists(hid_t parent, const std::string& name);
 
 void h5_write_string_attribute(hid_t obj, const std::string& name, const std::string& value);
 std::string h5_read_string_attribute(hid_t obj, const std::string& name);
+bool h5_has_attribute(hid_t obj, const std::string& name);
 void h5_write_attribute(hid_t obj, const std::string& name, int64_t value);
 void h5_write_attribute(hid_t obj, const std::string& name, double value);
 int64_t h5_read_int_attribute(hid_t obj, const std::string& name);

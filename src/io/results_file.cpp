@@ -1,5 +1,7 @@
 #include "io/results_file.hpp"
 
+#include "core/build_id.hpp"
+
 #include <cstddef>
 #include <filesystem>
 
@@ -161,7 +163,7 @@ ResultsFile::ResultsFile(const std::string& path, const SceneDesc& scene, const 
     h5_write_string_attribute(m_file, "scene_text", scene.text);
     h5_write_string_attribute(m_file, "scene_path", scene.path);
     h5_write_string_attribute(m_file, "features", features.describe());
-    h5_write_string_attribute(m_file, "program", "hopper " HOPPER_VERSION);
+    h5_write_string_attribute(m_file, "program", build_id());
     write_scene_attributes(m_file, scene);
     create_results_table(m_file);
     h5_check(H5Fflush(m_file, H5F_SCOPE_GLOBAL), "flush");

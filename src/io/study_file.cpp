@@ -1,13 +1,16 @@
 #include "io/study_file.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "core/build_id.hpp"
 #include "core/error.hpp"
 #include "core/fnv1a.hpp"
 #include "io/hdf5_handle.hpp"
@@ -46,6 +49,20 @@ std::vector<std::string> journals_of(const std::string& path) {
             out.push_back(e.path().string());
     }
     std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) out.push_back(line);
+    return out;
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+    std::string out;
+    for (const std::string& l : lines) out += (out.empty() ? "" : "\n") + l;
     return out;
 }
 
@@ -89,11 +106,13 @@ void write_configurations(hid_t file, const StudyDesc& st) {
 }  // namespace
 
 StudyFile::StudyFile(std::string path, const StudyDesc& study, int rank, bool writer,
-                     double rewrite_every)
+                     double rewrite_every, bool accept_build)
     : m_path(std::move(path)), m_study(study), m_rank(rank), m_writer(writer),
       m_rewrite_every(rewrite_every),
       m_study_hash(fnv1a(study.text.data(), study.text.size())) {
-    read_existing();
+    read_existing(accept_build);
+    if (std::find(m_builds.begin(), m_builds.end(), build_id()) == m_builds.end())
+        m_builds.push_back(build_id());
     read_journals();
     m_journal = ::open(journal_path(m_path, m_rank).c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
     if (m_journal < 0) throw RunError("cannot write the journal " + journal_path(m_path, m_rank));
@@ -113,7 +132,7 @@ void StudyFile::add(const ReplicaResult& row) {
     if (m_done.insert({row.configuration, row.replica}).second) m_rows.push_back(row);
 }
 
-void StudyFile::read_existing() {
+void StudyFile::read_existing(bool accept_build) {
     if (!std::filesystem::exists(m_path)) return;
     H5Handle file = h5_open_file(m_path, false);
     std::string stored;
@@ -125,6 +144,14 @@ void StudyFile::read_existing() {
     if (stored != m_study.text)
         throw RunError(m_path + " holds results of a different study (the study text differs); "
                                 "choose another --out, or remove it to start over");
+    const std::string program = h5_read_string_attribute(file, "program");
+    if (program != build_id() && !accept_build)
+        throw RunError(fmt::format(
+            "{} was written by {}, and this is {}: another build may move trajectories, and one "
+            "results file holds the rows of one model. Continue it with the build that wrote it, "
+            "or pass --accept-build for a change proven not to move any trajectory",
+            m_path, program, build_id()));
+    m_builds = builds_of(file);
     for (const ReplicaResult& r : read_results(file)) add(r);
 }
 
@@ -157,28 +184,43 @@ void StudyFile::append(const ReplicaResult& row) {
     }
 }
 
-void StudyFile::rewrite() {
-    std::vector<ReplicaResult> rows = m_rows;
-    std::sort(rows.begin(), rows.end(), [](const ReplicaResult& a, const ReplicaResult& b) {
-        return std::make_pair(a.configuration, a.replica) < std::make_pair(b.configuration, b.replica);
-    });
-    const std::string tmp = m_path + ".tmp";
+void replace_whole_file(const std::string& path, const std::function<void(hid_t)>& write) {
+    const std::string tmp = path + ".tmp";
     {
         H5Handle file = h5_create_file(tmp);
-        h5_write_string_attribute(file, "study_text", m_study.text);
-        h5_write_string_attribute(file, "study_path", m_study.path);
-        h5_write_string_attribute(file, "program", "hopper " HOPPER_VERSION);
-        h5_write_attribute(file, "replicas_per_configuration", m_study.replicas);
-        write_configurations(file, m_study);
-        create_results_table(file);
-        append_results(file, rows);
+        write(file);
     }
     const int fd = ::open(tmp.c_str(), O_RDONLY);
     if (fd >= 0) {
         ::fsync(fd);
         ::close(fd);
     }
-    std::filesystem::rename(tmp, m_path);  // atomic: the old file or the new one
+    std::filesystem::rename(tmp, path);  // atomic: the old file or the new one
+}
+
+void write_study_rows(hid_t file, std::vector<ReplicaResult> rows, const std::vector<std::string>& builds) {
+    std::sort(rows.begin(), rows.end(), [](const ReplicaResult& a, const ReplicaResult& b) {
+        return std::make_pair(a.configuration, a.replica) < std::make_pair(b.configuration, b.replica);
+    });
+    h5_write_string_attribute(file, "program", builds.back());
+    h5_write_string_attribute(file, "builds", join_lines(builds));
+    create_results_table(file);
+    append_results(file, rows);
+}
+
+std::vector<std::string> builds_of(hid_t file) {
+    const std::string program = h5_read_string_attribute(file, "program");
+    return split_lines(h5_has_attribute(file, "builds") ? h5_read_string_attribute(file, "builds") : program);
+}
+
+void StudyFile::rewrite() {
+    replace_whole_file(m_path, [&](hid_t file) {
+        h5_write_string_attribute(file, "study_text", m_study.text);
+        h5_write_string_attribute(file, "study_path", m_study.path);
+        h5_write_attribute(file, "replicas_per_configuration", m_study.replicas);
+        write_configurations(file, m_study);
+        write_study_rows(file, m_rows, m_builds);
+    });
     m_last_rewrite = std::chrono::steady_clock::now();
 }
 

@@ -1,10 +1,12 @@
 #pragma once
 #include <chrono>
+#include <functional>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "io/hdf5_handle.hpp"
 #include "sim/replica_result.hpp"
 #include "study/study.hpp"
 
@@ -21,11 +23,13 @@ namespace hopper {
 ///    sorted by (configuration, replica);
 ///  - on opening, the rows of the HDF5 file and of every journal are read back (a torn last
 ///    record is dropped): a study started again continues where it stopped.
-/// A file or journal of another study is refused.
+/// A file or journal of another study is refused, and so is a file written by another build
+/// (core/build_id.hpp) unless `accept_build` (a change proven not to move any trajectory): the
+/// file's attribute `builds` then lists every build that wrote rows, one per line.
 class StudyFile {
 public:
     StudyFile(std::string path, const StudyDesc& study, int rank, bool writer,
-              double rewrite_every = 5.0);
+              double rewrite_every = 5.0, bool accept_build = false);
     ~StudyFile();
     StudyFile(const StudyFile&) = delete;
     StudyFile& operator=(const StudyFile&) = delete;
@@ -46,7 +50,7 @@ public:
     uint64_t study_hash() const { return m_study_hash; }
 
 private:
-    void read_existing();
+    void read_existing(bool accept_build);
     void read_journals();
     void add(const ReplicaResult& row);
     void rewrite();
@@ -58,9 +62,19 @@ private:
     double m_rewrite_every;
     uint64_t m_study_hash;
     std::vector<ReplicaResult> m_rows;
+    std::vector<std::string> m_builds;  ///< every build that wrote rows, this one last
     std::set<std::pair<int, int64_t>> m_done;
     int m_journal = -1;  ///< this rank's journal (file descriptor)
     std::chrono::steady_clock::time_point m_last_rewrite;
 };
+
+/// Writes `path` whole: `write` fills a temporary file, which is then renamed over it (a kill at
+/// any moment leaves the old file or the new one).
+void replace_whole_file(const std::string& path, const std::function<void(hid_t)>& write);
+/// The rows of a study results file, sorted by (configuration, replica), with the builds that
+/// wrote them (attribute `builds`, one per line; `program`: the last).
+void write_study_rows(hid_t file, std::vector<ReplicaResult> rows, const std::vector<std::string>& builds);
+/// The builds that wrote a study results file's rows (`builds`, or `program` in a file without it).
+std::vector<std::string> builds_of(hid_t file);
 
 }  // namespace hopper

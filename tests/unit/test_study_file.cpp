@@ -1,12 +1,14 @@
 // The study results file's durability: rows come back from the journal when the HDF5 file is
 // behind, a torn last journal record (a kill in mid-write) is dropped, and a file or journal
-// of another study is refused.
+// of another study is refused, and so is one written by another build unless accepted.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "core/build_id.hpp"
 #include "core/error.hpp"
+#include "io/hdf5_handle.hpp"
 #include "io/study_file.hpp"
 #include "study/study.hpp"
 
@@ -63,6 +65,44 @@ TEST(StudyFile, JournalRowsSurviveATornRecordAndAStaleFile) {
     } catch (const RunError& e) {
         EXPECT_NE(std::string(e.what()).find("different study"), std::string::npos) << e.what();
     }
+    std::filesystem::remove(path);
+}
+
+TEST(StudyFile, AnotherBuildIsRefusedUnlessAcceptedAndThenListed) {
+    const std::string path = (std::filesystem::temp_directory_path() / "hopper_study_build_test.h5").string();
+    std::filesystem::remove(path);
+    const StudyDesc st = smoke();
+    {
+        StudyFile f(path, st, 0, true);
+        f.append(row(0, 0));
+        f.finish();
+    }
+    const std::string earlier = "hopper 0.1.0 (git 0123456789ab)";
+    {
+        H5Handle file = h5_open_file(path, true);
+        H5Adelete(file, "program");
+        H5Adelete(file, "builds");
+        h5_write_string_attribute(file, "program", earlier);  // as an earlier build left it
+    }
+    try {
+        StudyFile f(path, st, 0, true);
+        FAIL() << "rows of another build were continued";
+    } catch (const RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("was written by " + earlier), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("--accept-build"), std::string::npos) << e.what();
+    }
+    {
+        StudyFile f(path, st, 0, true, 5.0, true);
+        EXPECT_EQ(f.rows().size(), 1u);
+        f.append(row(0, 1));
+        f.finish();
+    }
+    H5Handle file = h5_open_file(path, false);
+    EXPECT_EQ(h5_read_string_attribute(file, "program"), build_id());
+    EXPECT_EQ(h5_read_string_attribute(file, "builds"), earlier + "\n" + build_id());
+    StudyFile same(path, st, 0, true);  // now this build's own file: no flag needed
+    EXPECT_EQ(same.rows().size(), 2u);
+    same.finish();
     std::filesystem::remove(path);
 }
 
