@@ -109,6 +109,7 @@ set(HOPPER_CORE_SOURCES
   src/decomposition/gather_state.cpp
   src/study/study.cpp
   src/study/wall_time_budget.cpp
+  src/study/study_cost.cpp
   src/io/study_file.cpp
   src/io/study_merge.cpp
   src/sim/pour.cpp
@@ -118,6 +119,7 @@ set(HOPPER_CORE_SOURCES
   src/sim/shared_packs.cpp
   src/sim/closed_energy_watchdog.cpp
   src/sim/progress.cpp
+  src/sim/replica_cost.cpp
   src/io/hdf5_handle.cpp
   src/io/results_file.cpp
   src/io/discharge_curve.cpp

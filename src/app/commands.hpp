@@ -21,7 +21,7 @@ struct RunOptions {
 };
 int run_command(const RunOptions& options);
 
-int info_command(const std::string& scene_path);
+int info_command(const std::string& scene_path, int threads);
 
 struct BenchOptions {
     std::string scene = "input/flat_D3.yaml";
@@ -57,6 +57,7 @@ struct StudyOptions {
     double wall_time = 0;         ///< seconds this run may take (0: no limit); see WallTimeBudget
     bool quiet = false;
     bool accept_build = false;    ///< continue a results file written by another build
+    bool plan = false;            ///< print what the study will cost, run nothing
     int shard = 0;                ///< run only the replica indices r with r mod shards == shard
     int shards = 1;
 };

@@ -9,10 +9,11 @@
 #include "scene/funnel_shape.hpp"
 #include "scene/rough_floor.hpp"
 #include "scene/timestep_analysis.hpp"
+#include "sim/replica_cost.hpp"
 
 namespace hopper {
 
-int info_command(const std::string& path) {
+int info_command(const std::string& path, int threads) {
     const SceneDesc s = load_scene(path);
     const Features f = derive_features(s);
     const FunnelShape shape = funnel_shape(s);
@@ -59,6 +60,8 @@ int info_command(const std::string& path) {
                "  total       {:.2f} MiB\n",
                m.particle_bytes / 1048576.0, m.bytes_per_particle, m.contact_bytes / 1048576.0,
                m.partners_per_particle, m.bytes_per_partner, m.total() / 1048576.0);
+    std::fflush(stdout);
+    fmt::print("{}", describe_replica_cost(estimate_replica_cost(s, threads)));
     return 0;
 }
 

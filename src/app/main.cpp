@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
     CLI::App* info_cmd = app.add_subcommand("info", "print the derived feature set, the time-step "
                                                     "analysis and the memory estimate of a scene");
     info_cmd->add_option("scene", info_scene, "scene file")->required();
+    int info_threads = 0;
+    info_cmd->add_option("--threads,-t", info_threads, "CPU threads for the cost of a replica (default: all cores)")
+        ->check(CLI::NonNegativeNumber);
 
     BenchOptions bench;
     CLI::App* bench_cmd = app.add_subcommand("bench", "benchmark tables: settling and discharge of "
@@ -141,6 +144,9 @@ int main(int argc, char** argv) {
                         "continue a results file written by another build of hopper (for a change "
                         "proven not to move any trajectory); the file lists every build that wrote rows");
 
+    study_cmd->add_flag("--plan", study.plan,
+                        "print what the study left to run will cost (per configuration, on this CPU at "
+                        "--threads, and on a GPU of known rate), run nothing");
     std::string shard;
     study_cmd->add_option("--shard", shard,
                           "k/K: run only the replica indices r with r mod K = k, into a results file "
@@ -164,7 +170,7 @@ int main(int argc, char** argv) {
             run.final_snapshot = !no_final_snapshot;
             return run_command(run);
         }
-        if (*info_cmd) return info_command(info_scene);
+        if (*info_cmd) return info_command(info_scene, info_threads);
         if (*bench_cmd) return bench_command(bench);
         if (*study_cmd) {
             if (!shard.empty() && !parse_shard(shard, study.shard, study.shards)) {

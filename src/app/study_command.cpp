@@ -19,6 +19,7 @@
 #include "sim/pool_key.hpp"
 #include "study/avalanche_mean.hpp"
 #include "study/study.hpp"
+#include "study/study_cost.hpp"
 #include "study/wall_time_budget.hpp"
 
 namespace hopper {
@@ -26,6 +27,11 @@ namespace hopper {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// The replicas of each configuration this run is to make: those of its shard.
+int64_t per_configuration(const StudyDesc& st, const StudyOptions& o) {
+    return (st.replicas - o.shard + o.shards - 1) / o.shards;
+}
 
 /// Set by SIGTERM or SIGINT: the replica pool saves its replicas in flight and returns. A
 /// second Ctrl-C ends the program at once (the handler puts the default one back); a repeated
@@ -131,9 +137,14 @@ int study_command(const StudyOptions& o) {
                 break;
             }
         }
+    if (o.plan) {  // what is left, from the results file's rows if it exists; nothing written
+        std::vector<ReplicaResult> known;
+        if (std::filesystem::exists(out)) known = StudyFile(out, st, comm.rank(), false, 5.0, true).rows();
+        if (writer) fmt::print("{}", describe_study_cost(st, known, per_configuration(st, o), o.threads));
+        return kExitOk;
+    }
     StudyFile file(out, st, comm.rank(), writer, 5.0, o.accept_build);
-    const int64_t per_configuration = (st.replicas - o.shard + o.shards - 1) / o.shards;
-    StudyProgress progress(st, file.rows(), per_configuration);
+    StudyProgress progress(st, file.rows(), per_configuration(st, o));
     if (writer && !file.rows().empty())
         fmt::print(stderr, "resuming {}: {} replicas already done\n", out, file.rows().size());
 
@@ -252,13 +263,13 @@ int study_command(const StudyOptions& o) {
     }
     if (!writer) file.finish();
     comm.barrier();  // every rank's journal is complete
-    const int64_t total = per_configuration * static_cast<int64_t>(st.configurations.size());
+    const int64_t total = per_configuration(st, o) * static_cast<int64_t>(st.configurations.size());
     if (writer) {
         file.finish();
         if (!o.quiet) progress.report(file.rows());
         if (!suspended)
             fmt::print("study done: {} configurations x {} replicas{}; results in {}\n",
-                       st.configurations.size(), per_configuration,
+                       st.configurations.size(), per_configuration(st, o),
                        o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : "", out);
     }
     if (!suspended) return kExitOk;

@@ -1,4 +1,4 @@
-"""Shards and merge: the smoke study run whole, and as 3 shards (hopper study --shard k/3) merged
+"""Plan, shards and merge: --plan counts what is left (the model, then the measured rows); the smoke study run whole, and as 3 shards (hopper study --shard k/3) merged
 by hopper merge, must give the same file: the same rows field by field except the wall time,
 the same study text, configurations and scenes. Then what merge must refuse or report: a
 replica given twice with different content (an error naming both files), given twice
@@ -33,7 +33,13 @@ def rows(path):
         return [tuple(x[n] for n in r.dtype.names if n != "wall_seconds") for x in r]
 
 
+plan = run("study", study, "--out", "whole.h5", "--plan", "--threads", "1")
+assert "6 replicas left" in plan and "(pack shared by 2)" in plan and not os.path.exists("whole.h5"), plan
 run("study", study, "--out", "whole.h5", "--quiet", "--threads", "1")
+plan = run("study", study, "--out", "whole.h5", "--plan", "--threads", "1")
+assert "0 replicas left" in plan and "3 rows" in plan, plan  # measured rows replace the model
+plan = run("study", study, "--shard", "1/3", "--plan", "--threads", "1")
+assert "2 replicas left" in plan and "1 replicas each in this shard" in plan, plan
 shards = []
 for k in range(3):
     out = run("study", study, "--shard", f"{k}/3", "--quiet", "--threads", "1")

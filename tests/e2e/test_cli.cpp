@@ -104,7 +104,9 @@ TEST(Cli, InfoPrintsFeaturesTimestepAnalysisAndMemory) {
     const Output o = run_hopper("info " HOPPER_SOURCE_DIR "/input/flat_D3.yaml");
     ASSERT_EQ(o.code, 0) << o.text;
     for (const char* what : {"friction (tangential history, rotation)", "flat bottom", "Rayleigh time",
-                             "5.1164e-07", "steps per collision", "(coarse)", "memory estimate"})
+                             "5.1164e-07", "steps per collision", "(coarse)", "memory estimate",
+                             "cost of one replica", "67 layers entering", "if it clogs at start-up",
+                             "replicas per GPU-hour"})
         EXPECT_NE(o.text.find(what), std::string::npos) << what << "\n" << o.text;
     const Output cone = run_hopper("info " HOPPER_SOURCE_DIR "/input/cone30_D3.yaml");
     ASSERT_EQ(cone.code, 0) << cone.text;

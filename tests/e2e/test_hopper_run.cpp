@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
+#include "sim/replica_cost.hpp"
 #include "sim/replica_run.hpp"
 #include "test_support.hpp"
 
@@ -93,6 +94,19 @@ TEST(HopperRun, FixedOpeningTimeOutlastsTheSettleRules) {
     EXPECT_GE(opened, s.settle_open_at - 1e-12);
     EXPECT_LT(opened, s.settle_open_at + s.check_every * s.time_step + 1e-12);  // at the first check
     EXPECT_TRUE(fixed.settled);  // the pile had calmed by then: the rule held at the opening
+}
+
+TEST(HopperRun, CostModelForeseesThePourAndTheSettle) {
+    // sim/replica_cost.hpp: the pour from the layers' kinematics, the settle from the last
+    // layer's fall plus the pile's relaxation, against the replica itself
+    const SceneDesc s = tiny();
+    StageCost flow;
+    const std::vector<StageCost> expected = expected_stages(s, flow);
+    const ReplicaResult r = run_replica(s).result;
+    ASSERT_EQ(expected.size(), 3u);
+    EXPECT_NEAR(expected[0].seconds, r.pour_time, 0.05 * r.pour_time) << "the pour: kinematics, within 5 %";
+    EXPECT_NEAR(expected[1].seconds, r.settle_time, 0.5 * r.settle_time) << "the settle, within 50 %";
+    EXPECT_EQ(flow.seconds, s.discharge_time_limit);
 }
 
 TEST(HopperRun, SameSeedTwiceIsBitwiseIdentical) {
