@@ -193,6 +193,12 @@ if(HOPPER_PYTHON)
                    $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}/input/studies/smoke.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/study_shards)
   set_tests_properties(study_shards_merge_to_the_whole_run PROPERTIES LABELS e2e)
+  # the Slurm recipe (tools/batch): syntax, a dry run under stand-in commands, real shards merged
+  add_test(NAME batch_scripts_run_shards_and_merge
+           COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/batch_scripts.py
+                   $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}/input/studies/smoke.yaml
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_scripts)
+  set_tests_properties(batch_scripts_run_shards_and_merge PROPERTIES LABELS e2e)
   if(HOPPER_WITH_MPI)
     # replicas dealt out over 2 ranks (each its own pool), rank files, a study over ranks
     hopper_script_test(mpi_ensemble_over_ranks mpi mpi/ensemble_over_ranks.cmake)
