@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
@@ -31,13 +32,17 @@ std::string trim(const std::string& s) {
     throw RunError(path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
 }
 
-double number(const std::string& text, const std::string& path, int line, const std::string& column) {
+/// The value of a table cell: path:line:field (field counted from 1), as a compiler says it.
+double number(const std::string& text, const std::string& path, int line, int field, const std::string& column) {
     const std::string t = trim(text);
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(t.c_str(), &end);
+    const std::string where = field > 0 ? std::to_string(line) + ":" + std::to_string(field) : std::to_string(line);
     if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE)
-        fail(path, line, "column '" + column + "': '" + t + "' is not a number");
+        throw RunError(path + ":" + where + ": column '" + column + "': '" + t + "' is not a number");
+    if (!std::isfinite(v))  // strtod reads nan and inf: a state no run can start from
+        throw RunError(path + ":" + where + ": column '" + column + "': '" + t + "' is not a finite number");
     return v;
 }
 
@@ -84,7 +89,7 @@ struct Columns {
     PackParticle read(const std::vector<std::string>& f, const PackFileSpec& s, int line) const {
         if (f.size() < names.size())
             fail(s.path, line, "has " + std::to_string(f.size()) + " values for " + std::to_string(names.size()) + " columns");
-        auto get = [&](int k) { return number(f[k], s.path, line, names[k]); };
+        auto get = [&](int k) { return number(f[k], s.path, line, k + 1, names[k]); };
         PackParticle p;
         const double id = get(id);
         if (id != static_cast<double>(static_cast<int64_t>(id))) fail(s.path, line, "id is not an integer");
@@ -148,7 +153,7 @@ std::vector<PackParticle> read_lammps(const PackFileSpec& s) {
         if (t.rfind("ITEM: TIMESTEP", 0) == 0) {
             if (!std::getline(in, line)) fail(s.path, n, "TIMESTEP without a value");
             ++n;
-            timestep = static_cast<int64_t>(number(line, s.path, n, "TIMESTEP"));
+            timestep = static_cast<int64_t>(number(line, s.path, n, 0, "TIMESTEP"));
         } else if (t.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
             if (!std::getline(in, line)) fail(s.path, n, "NUMBER OF ATOMS without a value");
             ++n;
@@ -203,8 +208,12 @@ std::vector<PackParticle> read_hopper(const PackFileSpec& s) {
     const std::vector<int64_t> id = h5_read_ints(g, "id");
     const int64_t fixed = h5_read_int_attribute(g, "fixed_particles");
     std::vector<PackParticle> out;
+    auto finite = [](Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); };
     for (std::size_t i = 0; i < x.size(); ++i) {
         if (id[i] < fixed) continue;  // the rough floor is the scene's, not the pack's
+        if (!finite(x[i]) || !finite(v[i]) || (i < w.size() && !finite(w[i])) || !std::isfinite(r[i]))
+            fail(s.path, 0, "snapshot " + it->second + ": particle id " + std::to_string(id[i]) +
+                                " has a value that is not a finite number");
         PackParticle p;
         p.id = id[i] - fixed;
         p.position = s.length_unit * x[i] + s.offset;

@@ -72,13 +72,14 @@ InitialOverlaps check_initial_overlaps(const SceneDesc& s, int line) {
     const std::vector<Vec3> floor = rough_floor_sites(s);
     const Real tol = s.overlap_tolerance;
     InitialOverlaps out;
-    std::vector<std::string> refused;
+    std::vector<std::string> refused, outside;
     int first_line = line;  // a given list's offending line, or the line naming the file
-    auto refuse = [&](std::size_t k, const std::string& what) {
-        if (refused.empty() && s.given[k].source_id < 0) first_line = s.given[k].line;
-        if (refused.size() < 5) refused.push_back(what);
-        else if (refused.size() == 5) refused.push_back("...");
+    auto note = [&](std::vector<std::string>& list, std::size_t k, const std::string& what) {
+        if (refused.empty() && outside.empty() && s.given[k].source_id < 0) first_line = s.given[k].line;
+        if (list.size() < 5) list.push_back(what);
+        else if (list.size() == 5) list.push_back("...");
     };
+    auto refuse = [&](std::size_t k, const std::string& what) { note(refused, k, what); };
     Real largest = s.radius();
     for (std::size_t k = 0; k < s.given.size(); ++k) largest = std::max(largest, s.given_radius(k));
     Grid grid{2 * largest + tol, {}};
@@ -89,7 +90,7 @@ InitialOverlaps check_initial_overlaps(const SceneDesc& s, int line) {
         const Vec3 x = s.given[k].position;
         const Real r = s.given_radius(k);
         if (!shape.contains(x, 0)) {
-            refuse(k, fmt::format("{} at {} is not inside the funnel (its centre is outside)", name_of(s, k), at(x)));
+            note(outside, k, fmt::format("{} at {}", name_of(s, k), at(x)));
             continue;
         }
         const Real wall = wall_overlap(s, g, x, r);
@@ -116,6 +117,16 @@ InitialOverlaps check_initial_overlaps(const SceneDesc& s, int line) {
                 refuse(k, fmt::format("{} at {} overlaps {} at {} by {:.3g} d", name_of(s, k), at(x),
                                       q >= 0 ? name_of(s, q) : "a sphere of the rough floor", at(y), dn / s.diameter));
         });
+    }
+    if (!outside.empty()) {  // no tolerance helps: the file's frame or units are not the funnel's
+        std::string list;
+        for (const std::string& o : outside) list += "\n  " + o;
+        throw SceneError(s.path, first_line,
+                         fmt::format("particles whose centres lie outside the funnel:{}\nthe funnel's frame "
+                                     "has its axis along z and the orifice plane at z = 0; {}", list,
+                                     s.pour_file.empty() ? "move the particles"
+                                                         : "check the file's units (pour.units) and shift it "
+                                                           "with pour.offset"));
     }
     if (!refused.empty()) {
         std::string list;

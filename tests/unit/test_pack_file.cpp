@@ -123,7 +123,7 @@ TEST(PackFile, BadFilesNameTheProblem) {
         std::ofstream f(kDir + "/bad_number.csv");
         f << "id,x,y,z\n1,0,0,5e-3\n2,0.002,zero,5e-3\n";
     }
-    EXPECT_NE(error_of(scene_with("  mode: file\n  file: bad_number.csv\n")).find("bad_number.csv:3: column 'y': 'zero' is not a number"),
+    EXPECT_NE(error_of(scene_with("  mode: file\n  file: bad_number.csv\n")).find("bad_number.csv:3:3: column 'y': 'zero' is not a number"),
               std::string::npos);
     EXPECT_NE(error_of(scene_with("  mode: file\n  file: missing.csv\n")).find("no such file"), std::string::npos);
     EXPECT_NE(error_of(scene_with("  mode: file\n  file: pack.txt\n")).find("give pour.format"), std::string::npos);
@@ -132,6 +132,33 @@ TEST(PackFile, BadFilesNameTheProblem) {
         f << "id,x,y,z\n1,0,0,5e-3\n1,0.002,0,5e-3\n";
     }
     EXPECT_NE(error_of(scene_with("  mode: file\n  file: twice.csv\n")).find("id 1 is given twice"), std::string::npos);
+}
+
+TEST(PackFile, NonFiniteValuesAreRefusedWithFileLineAndColumn) {
+    {
+        std::ofstream f(kDir + "/nan.csv");
+        f << "id,x,y,z,vx,vy,vz\n1,0,0,5e-3,0,0,0\n2,0.002,0,nan,0,0,0\n";
+    }
+    EXPECT_NE(error_of(scene_with("  mode: file\n  file: nan.csv\n")).find("nan.csv:3:4: column 'z': 'nan' is not a finite number"),
+              std::string::npos) << error_of(scene_with("  mode: file\n  file: nan.csv\n"));
+    {
+        std::ofstream f(kDir + "/inf.dump");
+        f << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z vx vy vz\n1 0 0 5e-3 0 -inf 0\n";
+    }
+    EXPECT_NE(error_of(scene_with("  mode: file\n  file: inf.dump\n")).find("inf.dump:6:6: column 'vy': '-inf' is not a finite number"),
+              std::string::npos) << error_of(scene_with("  mode: file\n  file: inf.dump\n"));
+}
+
+TEST(PackFile, ACentreOutsideTheFunnelPointsToTheFramesNotTheTolerance) {
+    {
+        std::ofstream f(kDir + "/outside.csv");  // the funnel's radius is 7.5 d: x = 20 d is outside
+        f << "id,x,y,z\n1,0,0,5e-3\n2,0.02,0,5e-3\n";
+    }
+    const std::string e = error_of(scene_with("  mode: file\n  file: outside.csv\n"));
+    EXPECT_NE(e.find("outside the funnel"), std::string::npos) << e;
+    EXPECT_NE(e.find("id 2 at (0.02, 0, 0.005) m"), std::string::npos) << e;
+    EXPECT_NE(e.find("pour.offset"), std::string::npos) << e;
+    EXPECT_EQ(e.find("tolerance"), std::string::npos) << "raising the tolerance cannot help: " << e;
 }
 
 // 100,000 grains on a simple cubic lattice, touching: read and checked in O(N)

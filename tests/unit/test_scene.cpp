@@ -158,7 +158,7 @@ TEST(Scene, GivenParticleOutsideTheFunnel) {
                                       "pour:\n  mode: given\n  particles:\n"
                                       "    - {position: [4.8 d, 0, 5 d]}\n");
     expect_error(replace(given, "  count: 300\n", ""), 9, "overlaps a wall by 0.3 d");
-    expect_error(replace(replace(given, "  count: 300\n", ""), "4.8 d", "5.2 d"), 9, "not inside the funnel");
+    expect_error(replace(replace(given, "  count: 300\n", ""), "4.8 d", "5.2 d"), 9, "centres lie outside the funnel");
 }
 
 TEST(Scene, WrongTypesAndRanges) {
