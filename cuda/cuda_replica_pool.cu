@@ -29,7 +29,7 @@ class CudaReplicaPool final : public ReplicaPool {
 public:
     CudaReplicaPool(const SceneDesc& base, int slots)
         : m_base(base), m_params(make_sim_params(base)),
-          m_key(pool_key(base)), m_engine(m_params, slots, base.check_every) {}
+          m_shared(shared_params(base)), m_engine(m_params, slots, base.check_every) {}
 
     std::string name() const override { return "cuda"; }
     int slots() const override { return m_engine.slots(); }
@@ -168,11 +168,11 @@ private:
 
     /// The funnel and stage rules of `scene` for slot s (a scene the pool can hold).
     void configure(int s, const SceneDesc& scene) {
-        if (pool_key(scene) != m_key)
-            throw RunError(scene.path + ": a GPU replica pool holds scenes of one pool key "
-                           "(sim/pool_key.hpp: features, particles, materials, time step, grid "
-                           "extent, pour), and this one's is not the base scene's (" +
-                           m_base.path + ")");
+        if (shared_params(scene) != m_shared)
+            throw RunError(scene.path + ": a GPU replica pool holds scenes whose shared parameters "
+                           "are equal (sim/pool_key.hpp: features, particles, material pairs and their "
+                           "contact conventions, time step, grid extent, pour), and this one's are not "
+                           "the base scene's (" + m_base.path + ")");
         const SimParams p = make_sim_params(scene);
         cuda::SlotConfig c;
         c.funnel = p.funnel;
@@ -246,7 +246,7 @@ private:
     const SceneDesc& m_base;
     int64_t m_pours = 0;
     SimParams m_params;
-    std::string m_key;  ///< pool_key of the base scene
+    SharedParams m_shared;  ///< what every slot shares: the base scene's
     cuda::DeviceEngine<FS> m_engine;
 };
 

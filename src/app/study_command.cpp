@@ -173,6 +173,17 @@ int study_command(const StudyOptions& o) {
     std::map<const SceneDesc*, int> config_of;
     int64_t index = 0;
     for (const StudyConfiguration& c : st.configurations) config_of[&c.scene] = c.index;
+    // a replica pool per set of configurations with equal SharedParams, named by its first
+    // configuration (stable whatever is done already: the in-flight image is found by it)
+    std::map<int, std::string> pool_of;
+    for (const StudyConfiguration& c : st.configurations) {
+        const SharedParams shared = shared_params(c.scene);
+        for (const StudyConfiguration& first : st.configurations)
+            if (shared_params(first.scene) == shared) {
+                pool_of[c.index] = fmt::format("configuration {}", first.index);
+                break;
+            }
+    }
     for (int64_t r = 0; r < st.replicas; ++r) {
         if (r % o.shards != o.shard) continue;  // another shard's replica
         for (const StudyConfiguration& c : st.configurations) {
@@ -180,7 +191,7 @@ int study_command(const StudyOptions& o) {
             ++index;
             if (dealt % comm.size() != comm.rank()) continue;
             if (file.done(c.index, r)) continue;
-            const std::string key = pool_key(c.scene);
+            const std::string& key = pool_of.at(c.index);
             if (!groups.count(key)) group_order.push_back(key);
             ReplicaJob job{&c.scene, static_cast<uint32_t>(r), c.index};
             if (const auto it = pack_of.find(c.index); it != pack_of.end())

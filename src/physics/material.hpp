@@ -15,6 +15,8 @@ struct PairMaterial {
     Real mu = 0;        ///< Coulomb friction coefficient [-]
     bool clamp_tensile = false;  ///< clamp F_n >= 0 (docs/model.md §3); off reproduces e exactly
     bool cap_spring_only = false;  ///< Coulomb cap on the spring only (docs/model.md §4); else on the total
+
+    bool operator==(const PairMaterial&) const = default;
 };
 
 /// 1/Y* = (1-nu1^2)/E1 + (1-nu2^2)/E2 (docs/model.md §2). E2 = inf gives a rigid partner

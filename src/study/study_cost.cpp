@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <map>
 
 #include "sim/pool_key.hpp"
@@ -33,7 +34,7 @@ std::string describe_study_cost(const StudyDesc& st, const std::vector<ReplicaRe
     std::map<std::string, int> pack_users;
     for (const StudyConfiguration& c : st.configurations)
         if (st.shared_pack && !c.pack_key.empty()) ++pack_users[c.pack_key];
-    std::map<std::string, double> step_seconds;  // one measurement per replica pool
+    std::vector<std::pair<SharedParams, double>> step_seconds;  // one measurement per replica pool
     std::string out = fmt::format(
         "plan of {} ({} configurations, {} replicas each{}), on this CPU with {} thread{}:\n\n"
         "| configuration | left | per replica: start-up clog / sustained flow | measured so far | "
@@ -46,15 +47,17 @@ std::string describe_study_cost(const StudyDesc& st, const std::vector<ReplicaRe
         const Measured m = measured.count(c.index) ? measured.at(c.index) : Measured{};
         const double left = std::max<int64_t>(per_configuration - m.rows, 0);
         ReplicaCost cost;
-        const std::string key = pool_key(c.scene);
-        if (!step_seconds.count(key)) {
+        const SharedParams shared = shared_params(c.scene);
+        const auto known = std::find_if(step_seconds.begin(), step_seconds.end(),
+                                        [&](const auto& k) { return k.first == shared; });
+        if (known == step_seconds.end()) {
             cost = estimate_replica_cost(c.scene, threads);
-            step_seconds[key] = cost.step_seconds;
+            step_seconds.emplace_back(shared, cost.step_seconds);
         } else {
             cost.stages = expected_stages(c.scene, cost.flow);
             cost.threads = threads;
             cost.particles = c.scene.count;
-            cost.step_seconds = step_seconds[key];
+            cost.step_seconds = known->second;
         }
         // a shared pack's pour and settle, paid once for all the configurations that open it
         const int users = pack_users.count(c.pack_key) ? std::max(pack_users[c.pack_key], 1) : 1;

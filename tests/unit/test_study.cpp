@@ -45,9 +45,37 @@ TEST(Study, SweepGivesEveryCombinationFirstKeySlowest) {
     }
     EXPECT_EQ(st.configurations[4].label, "funnel.orifice_diameter = 2.8 d, funnel.cone_angle = 30");
     // flat and coned funnels have different feature sets: they never share a replica pool
-    EXPECT_EQ(pool_key(st.configurations[1].scene), pool_key(st.configurations[2].scene));
-    EXPECT_NE(pool_key(st.configurations[0].scene), pool_key(st.configurations[1].scene));
-    EXPECT_EQ(pool_key(st.configurations[1].scene), pool_key(st.configurations[4].scene));
+    EXPECT_EQ(shared_params(st.configurations[1].scene), shared_params(st.configurations[2].scene));
+    EXPECT_NE(shared_params(st.configurations[0].scene), shared_params(st.configurations[1].scene));
+    EXPECT_EQ(shared_params(st.configurations[1].scene), shared_params(st.configurations[4].scene));
+}
+
+// A replica pool's slots share what SharedParams holds: every scene key that reaches it must
+// split the pool, and the keys a slot varies (orifice, cone angle within the feature set,
+// seed, stage rules, exit depth) must not. A friction-cap sweep once ran its spring-cap rows
+// with the base scene's total cap on the GPU: the cap is compared with the material pair now.
+TEST(Study, EveryKeyTheSlotsShareSplitsThePool) {
+    const SharedParams base = shared_params(study("replicas: 1\n").configurations[0].scene);
+    const char* shared[] = {
+        "contact.friction_cap: [spring]", "contact.clamp_tensile: [true]", "particles.young_modulus: [0.6e9]",
+        "particles.poisson_ratio: [0.3]", "particles.friction: [0.3]", "particles.restitution: [0.7]",
+        "walls.young_modulus: [0.6e9]", "walls.friction: [0.3]", "walls.restitution: [0.7]",
+        "young_modulus_scale: [0.5]", "particles.count: [200]", "particles.diameter: [1.1e-3]",
+        "particles.density: [2600]", "funnel.diameter: [9 d]", "gravity: [9.0]", "time_step: [1.5e-6]",
+        "neighbor_skin: [0.2 d]", "pour.height: [18 d]", "pour.speed: [0.4]", "pour.speed_spread: [0.04]",
+        "pour.mode: [lattice]", "output.check_every: [50]", "settle.kinetic_energy: [1.0e-12]"};
+    for (const char* key : shared)
+        EXPECT_NE(shared_params(study(std::string("replicas: 1\nsweep:\n  ") + key + "\n").configurations[0].scene), base)
+            << key << " changes what the slots share";
+    const char* per_slot[] = {"funnel.orifice_diameter: [2.6 d]", "discharge.clog_window: [0.2]",
+                              "discharge.exit_depth: [2 d]", "settle.max_time: [0.2]", "settle.open_at: [0.5]",
+                              "discharge.stop_at_rest: [false]", "discharge.time_limit: [2.0]"};
+    for (const char* key : per_slot)
+        EXPECT_EQ(shared_params(study(std::string("replicas: 1\nsweep:\n  ") + key + "\n").configurations[0].scene), base)
+            << key << " is a slot's own";
+    const StudyDesc caps = study("replicas: 1\nsweep:\n  contact.friction_cap: [total, spring]\n");
+    EXPECT_NE(shared_params(caps.configurations[0].scene), shared_params(caps.configurations[1].scene))
+        << "a friction-cap sweep runs in two pools, each with its own material pair";
 }
 
 TEST(Study, WithoutASweepTheBaseSceneIsTheOneConfiguration) {
