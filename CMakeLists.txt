@@ -120,6 +120,7 @@ set(HOPPER_CORE_SOURCES
   src/sim/closed_energy_watchdog.cpp
   src/sim/progress.cpp
   src/sim/replica_cost.cpp
+  src/sim/stage_profile.cpp
   src/io/hdf5_handle.cpp
   src/io/results_file.cpp
   src/io/discharge_curve.cpp

@@ -300,6 +300,10 @@ int run_command(const RunOptions& o) {
                "{:.1f} s wall; results in {}\n",
                r.pour_time, r.settle_time, r.settled ? "" : " (settle time limit)",
                r.discharge_time, r.steps, r.wall_seconds, out);
+    if (!o.quiet)
+        fmt::print("where the wall time went ({} backend, {} thread{}):\n{}", replica.backend().name(),
+                   omp_get_max_threads(), omp_get_max_threads() == 1 ? "" : "s",
+                   describe_stage_profile(replica.profile()));
     return kExitOk;
 }
 

@@ -1,6 +1,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "cpu/force_loops.hpp"
@@ -42,6 +43,8 @@ public:
         return observe_particles<FS>(m_params, m_state.particles, m_state.rows, m_baffle_closed);
     }
 
+    double rebuild_seconds() const override { return m_rebuild_seconds; }
+
 private:
     void step(StepCounters& c) {
         ParticleStore& p = m_state.particles;
@@ -49,10 +52,12 @@ private:
         const FirstHalfStep first = kick_drift<FS>(prm, p, m_reference);
         c.end_step(first.exits);
         if (needs_rebuild(first.max_disp2, prm.skin)) {
+            const auto t0 = std::chrono::steady_clock::now();
             const ContactRows old_rows = m_state.rows;
             const std::vector<int32_t> old_of_new = p.compact(p.active);
             rebuild(old_rows, old_of_new);
             ++c.rebuilds;
+            m_rebuild_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         forces_and_second_kick<FS>(prm, m_baffle_closed, p, m_state.rows, m_pairs);
     }
@@ -70,6 +75,7 @@ private:
     std::vector<Vec3> m_reference;  ///< positions at the last rebuild
     PairScratch m_pairs;  ///< compute_forces' scratch
     bool m_baffle_closed = true;
+    double m_rebuild_seconds = 0;  ///< a profile (rebuild_seconds), not state
 };
 
 }  // namespace

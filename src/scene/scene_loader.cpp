@@ -254,9 +254,12 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.particle.young_modulus *= s.young_modulus_scale;
     if (std::isfinite(s.wall.young_modulus)) s.wall.young_modulus *= s.young_modulus_scale;
     s.time_step = s.time_step_given * std::pow(s.young_modulus_scale, -0.4);
-    s.neighbor_skin = top.length("neighbor_skin", 0.1 * s.diameter);
-    require(s.neighbor_skin > 0 && s.neighbor_skin <= s.diameter, top, "neighbor_skin",
-            "must lie in (0, d]; 0.1 d is a good value");
+    const bool auto_skin = top.text("neighbor_skin", "") == "auto";  // resolved once the pour is read
+    if (!auto_skin) {
+        s.neighbor_skin = top.length("neighbor_skin", 0.1 * s.diameter);
+        require(s.neighbor_skin > 0 && s.neighbor_skin <= s.diameter, top, "neighbor_skin",
+                "must lie in (0, d], or auto; 0.1 d is a good value");
+    }
 
     const std::string precision = top.text("precision", "double");
     if (const auto mode = precision_from_name(precision)) s.precision = *mode;
@@ -385,6 +388,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
                                        s.count, s.pour_height, capacity));
     }
 
+    if (auto_skin) s.neighbor_skin = auto_neighbor_skin(s);
     const TimestepAnalysis ts = analyse_timestep(s);
     if (ts.unstable())
         top.fail("time_step",

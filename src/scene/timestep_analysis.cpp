@@ -30,6 +30,11 @@ Real expected_impact_speed(const SceneDesc& s) {
     return std::sqrt(start_speed * start_speed + 2 * s.gravity * fall) + 1e-6;
 }
 
+Real auto_neighbor_skin(const SceneDesc& s) {
+    const Real skin = 2 * kAutoSkinSteps * expected_impact_speed(s) * s.time_step;
+    return std::clamp(skin, Real(0.1) * s.diameter, Real(0.5) * s.diameter);
+}
+
 TimestepAnalysis analyse_timestep(const SceneDesc& s) {
     TimestepAnalysis a;
     const MaterialDesc& p = s.particle;

@@ -30,6 +30,13 @@ Real expected_impact_speed(const SceneDesc& scene);
 
 TimestepAnalysis analyse_timestep(const SceneDesc& scene);
 
+/// `neighbor_skin: auto`: the skin that lets a grain at the expected impact speed take
+/// kAutoSkinSteps steps before it has moved skin/2 and forces a rebuild, within [0.1 d, 0.5 d].
+/// A stiff scene's step is short and 0.1 d suffices; a softened one's is long, and a thin skin
+/// rebuilds every few steps (hopper run's profile shows it). The skin never changes a result.
+Real auto_neighbor_skin(const SceneDesc& scene);
+constexpr Real kAutoSkinSteps = 20;
+
 /// A one-paragraph human-readable report of the analysis.
 std::string describe_timestep(const SceneDesc& scene, const TimestepAnalysis& a);
 

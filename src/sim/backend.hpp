@@ -33,6 +33,9 @@ public:
     /// Takes `steps` velocity-Verlet steps.
     virtual void advance(int64_t steps, StepCounters& counters) = 0;
     virtual Observation observe() const = 0;
+    /// Wall seconds spent rebuilding neighbour rows so far, where the backend times them
+    /// (the CPU's; a profile, never a result); negative where it does not.
+    virtual double rebuild_seconds() const { return -1; }
 };
 
 /// The CPU backend compiled for the scene's feature set (OpenMP over particles).

@@ -88,12 +88,14 @@ void ReplicaRun::open_settled(const ReplicaSnapshot& pack) {
 }
 
 void ReplicaRun::insert_next_layer() {
+    const auto t0 = std::chrono::steady_clock::now();
     SimState state;
     m_backend->store(state);
     m_plan.append_layer(m_layers_in, state.particles);
     m_stage.inserted = m_plan.layer_end[m_layers_in];
     ++m_layers_in;
     m_backend->load(state);
+    m_insert_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void ReplicaRun::watchdog(const Observation& obs) const {
@@ -183,14 +185,36 @@ void ReplicaRun::check(Observation& obs) {
 }
 
 ReplicaResult ReplicaRun::run(const RunHooks& hooks) {
-    const auto start = std::chrono::steady_clock::now();
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
     const int64_t every = m_scene.check_every;
+    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
     while (m_stage.stage != Stage::Done) {
+        const Stage stage = m_stage.stage;
+        if (m_profile.empty() || m_profile.back().stage != stage) m_profile.push_back({.stage = stage});
+        StageProfile& prof = m_profile.back();
+        const int64_t steps0 = m_stage.counters.step, rebuilds0 = m_stage.counters.rebuilds;
+        const double rebuild0 = m_backend->rebuild_seconds(), insert0 = m_insert_seconds;
+        const auto t0 = Clock::now();
         // stay on the check grid (a restart resumes exactly on it)
         const int64_t to_next = every - m_stage.counters.step % every;
         m_backend->advance(to_next, m_stage.counters);
+        const auto t1 = Clock::now();
         m_last = m_backend->observe();
         check(m_last);
+        const auto t2 = Clock::now();
+        prof.wall += seconds(t0, t2);
+        prof.check_wall += seconds(t1, t2) - (m_insert_seconds - insert0);
+        prof.insert_wall += m_insert_seconds - insert0;
+        prof.insertions += m_insert_seconds > insert0;
+        prof.rebuild_wall += std::max(m_backend->rebuild_seconds() - rebuild0, 0.0);
+        prof.steps += m_stage.counters.step - steps0;
+        prof.rebuilds += m_stage.counters.rebuilds - rebuilds0;
+        if (m_stage.stage != stage && m_comm.size() == 1) {  // the stage's end: its neighbours
+            SimState state;
+            m_backend->store(state);
+            count_neighbours(state, prof);
+        }
         const int64_t step = m_stage.counters.step;
         if (hooks.on_snapshot && m_scene.snapshot_every > 0 && step % m_scene.snapshot_every == 0)
             hooks.on_snapshot(m_stage, *m_backend);

@@ -6,6 +6,7 @@
 #include "model/sim_params.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
+#include "sim/stage_profile.hpp"
 #include "sim/closed_energy_watchdog.hpp"
 #include "sim/comm.hpp"
 #include "sim/pool_image.hpp"
@@ -48,6 +49,8 @@ public:
     ReplicaResult run(const RunHooks& hooks = {});
 
     const StageState& stage() const { return m_stage; }
+    /// Where the wall time of run() went, stage by stage (the stages it ran through).
+    const std::vector<StageProfile>& profile() const { return m_profile; }
     const Backend& backend() const { return *m_backend; }
     /// For measurements after the run (the stage machine no longer drives it).
     Backend& backend() { return *m_backend; }
@@ -73,6 +76,8 @@ private:
     StageRules m_rules;
     Observation m_last{};
     ClosedEnergyWatchdog m_energy_watchdog;
+    std::vector<StageProfile> m_profile;
+    double m_insert_seconds = 0;  ///< layer insertions so far (the profile's)
 };
 
 /// The stage rules of a scene (shared by every backend's stage machine).

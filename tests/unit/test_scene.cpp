@@ -3,6 +3,7 @@
 
 #include "model/sim_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -89,6 +90,17 @@ TEST(Scene, FrictionCapIsTotalOrSpring) {
     EXPECT_TRUE(s.cap_spring_only);
     EXPECT_TRUE(make_sim_params(s).particle_particle.cap_spring_only);
     EXPECT_TRUE(make_sim_params(s).particle_wall.cap_spring_only);
+}
+
+TEST(Scene, AutoSkinFollowsTheStepWithinItsBounds) {
+    const SceneDesc fixed = parse_scene(kBase, "<t>");
+    const SceneDesc s = parse_scene(kBase + "neighbor_skin: auto\n", "<t>");
+    EXPECT_DOUBLE_EQ(s.neighbor_skin, std::clamp(2 * kAutoSkinSteps * expected_impact_speed(s) * s.time_step,
+                                                 0.1 * s.diameter, 0.5 * s.diameter));
+    const SceneDesc soft = parse_scene(kBase + "neighbor_skin: auto\nyoung_modulus_scale: 0.0001\n", "<t>");
+    EXPECT_DOUBLE_EQ(soft.neighbor_skin, 0.5 * soft.diameter) << "a long step: the widest skin";
+    EXPECT_DOUBLE_EQ(fixed.neighbor_skin, 0.1 * fixed.diameter) << "the default stays 0.1 d";
+    expect_error(kBase + "neighbor_skin: wide\n", 9, "is not a length");
 }
 
 TEST(Scene, FixedOpeningTimeIsNonNegative) {
