@@ -349,8 +349,28 @@ void bench_cpu(const BenchOptions& o, const SceneDesc& base, const SimState& pil
 
 }  // namespace
 
+/// `--replica`: whole replicas of the scene (its seed, replica 0), one per thread count, each
+/// with the profile of where its wall time went (sim/stage_profile.hpp).
+int bench_replica(const BenchOptions& o) {
+    const SceneDesc scene = load_scene(o.scene);
+    fmt::print("# hopper replica benchmark: {} ({} particles, D = {:.2f} d, dt = {:.2e} s, skin {:.3g} d)\n",
+               o.scene, scene.count, scene.orifice_diameter / scene.diameter, scene.time_step,
+               scene.neighbor_skin / scene.diameter);
+    for (const int threads : o.threads) {
+        set_threads(threads);
+        ReplicaRun run(scene, make_cpu_backend(derive_features(scene), make_sim_params(scene)));
+        const ReplicaResult r = run.run();
+        fmt::print("\n## {} thread{}: s = {}{}, {} steps, {:.1f} s wall\n\n{}", threads, threads == 1 ? "" : "s",
+                   r.avalanche_size, r.censored ? " (censored)" : "", r.steps, r.wall_seconds,
+                   describe_stage_profile(run.profile()));
+        std::fflush(stdout);
+    }
+    return 0;
+}
+
 int bench_command(const BenchOptions& o) {
     if (o.decomposition) return bench_decomposition(o);
+    if (o.replica) return bench_replica(o);
     if (o.accuracy) return bench_accuracy(o);
     const SceneDesc scene_as_written = load_scene(o.scene);
     const BackendKind kind = parse_backend(o.backend);

@@ -43,6 +43,7 @@ struct BenchOptions {
     std::string csv;             ///< the accuracy table also as CSV
     bool accuracy_discharge = false;  ///< the D = 6 d discharge-rate probe (slow: a GPU job)
     bool accuracy_pile = true;   ///< the settled-pile probe (and with it the cost column)
+    bool replica = false;        ///< whole replicas with their per-stage profile (CPU)
 };
 int bench_command(const BenchOptions& options);
 int bench_accuracy(const BenchOptions& options);

@@ -31,6 +31,8 @@ int info_command(const std::string& path, int threads) {
         fmt::print("  wall motion the cylinder's surface slides {} at {:.4g} m/s\n",
                    s.cylinder_wall_speed > 0 ? "up" : "down", std::abs(s.cylinder_wall_speed));
     fmt::print("  features    {}\n", f.describe());
+    fmt::print("  neighbours  skin {:.3g} d: rows rebuilt once a grain has moved {:.3g} d\n",
+               s.neighbor_skin / s.diameter, s.neighbor_skin / s.diameter / 2);
     if (f.friction)
         fmt::print("  contact     Coulomb cap mu max(F_n, 0) on {} (docs/model.md §4{}); tensile normal "
                    "force {}\n",

@@ -107,6 +107,9 @@ int main(int argc, char** argv) {
     bench_cmd->add_flag("!--no-pile", bench.accuracy_pile,
                         "accuracy: leave out the settled pile (its balance and the cost columns)");
     bench_cmd->add_option("--scene", bench.scene, "scene to benchmark")->check(CLI::ExistingFile);
+    bench_cmd->add_flag("--replica", bench.replica,
+                        "CPU: whole replicas of the scene (one per --threads value), each with where its "
+                        "wall time went: stages, steps, rebuilds, checks, insertions, neighbours");
     bench_cmd->add_flag("--settling-only", bench.settling_only,
                         "CPU: time only the settling pile with friction (the peer benchmark, bench/peers)");
     bench_cmd->add_option("--threads", bench.threads, "thread counts to compare");

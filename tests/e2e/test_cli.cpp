@@ -113,6 +113,14 @@ TEST(Cli, InfoPrintsFeaturesTimestepAnalysisAndMemory) {
     EXPECT_NE(cone.text.find("cylinder + cone"), std::string::npos);
 }
 
+TEST(Cli, ReplicaBenchShowsWhereEachStagesTimeWent) {
+    const Output o = run_hopper("bench --replica --scene " + kTiny + " --threads 1");
+    ASSERT_EQ(o.code, 0) << o.text;
+    for (const char* what : {"## 1 thread: s = ", "| pour | ", "| settle | ", "| discharge | ", "| all | ",
+                             "steps per rebuild", "rebuilds' share", "insertions (share)", "listed / touching"})
+        EXPECT_NE(o.text.find(what), std::string::npos) << what << "\n" << o.text;
+}
+
 TEST(Cli, BadScenesExitWithCodeAndFileLine) {
     const std::string base = read_text(kTiny);
     auto with = [&](const std::string& from, const std::string& to) {
