@@ -191,10 +191,7 @@ ReplicaResult ReplicaRun::run(const RunHooks& hooks) {
     auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
     while (m_stage.stage != Stage::Done) {
         const Stage stage = m_stage.stage;
-        if (m_profile.empty() || m_profile.back().stage != stage) m_profile.push_back({.stage = stage});
-        StageProfile& prof = m_profile.back();
-        const int64_t steps0 = m_stage.counters.step, rebuilds0 = m_stage.counters.rebuilds;
-        const double rebuild0 = m_backend->rebuild_seconds(), insert0 = m_insert_seconds;
+        m_profiler.begin(stage, m_stage.counters, m_backend->rebuild_seconds(), m_insert_seconds);
         const auto t0 = Clock::now();
         // stay on the check grid (a restart resumes exactly on it)
         const int64_t to_next = every - m_stage.counters.step % every;
@@ -203,17 +200,12 @@ ReplicaResult ReplicaRun::run(const RunHooks& hooks) {
         m_last = m_backend->observe();
         check(m_last);
         const auto t2 = Clock::now();
-        prof.wall += seconds(t0, t2);
-        prof.check_wall += seconds(t1, t2) - (m_insert_seconds - insert0);
-        prof.insert_wall += m_insert_seconds - insert0;
-        prof.insertions += m_insert_seconds > insert0;
-        prof.rebuild_wall += std::max(m_backend->rebuild_seconds() - rebuild0, 0.0);
-        prof.steps += m_stage.counters.step - steps0;
-        prof.rebuilds += m_stage.counters.rebuilds - rebuilds0;
+        m_profiler.end(m_stage.counters, m_backend->rebuild_seconds(), m_insert_seconds, seconds(t0, t2),
+                       seconds(t1, t2));
         if (m_stage.stage != stage && m_comm.size() == 1) {  // the stage's end: its neighbours
             SimState state;
             m_backend->store(state);
-            count_neighbours(state, prof);
+            m_profiler.stage_ended(state);
         }
         const int64_t step = m_stage.counters.step;
         if (hooks.on_snapshot && m_scene.snapshot_every > 0 && step % m_scene.snapshot_every == 0)
@@ -222,6 +214,7 @@ ReplicaResult ReplicaRun::run(const RunHooks& hooks) {
         if (hooks.on_checkpoint && m_stage.stage != Stage::Done) hooks.on_checkpoint(m_stage, *m_backend);
         if (hooks.suspend && m_stage.stage != Stage::Done && hooks.suspend(m_stage, *m_backend)) break;
     }
+    if (m_stage.stage == Stage::Done) m_profiler.finish(m_stage.reason);
     const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
     return make_result(m_stage, m_scene.time_step, m_scene.seed, m_replica,
                        m_comm.sum(m_last.in_funnel), wall.count());

@@ -50,7 +50,7 @@ public:
 
     const StageState& stage() const { return m_stage; }
     /// Where the wall time of run() went, stage by stage (the stages it ran through).
-    const std::vector<StageProfile>& profile() const { return m_profile; }
+    const std::vector<StageProfile>& profile() const { return m_profiler.stages(); }
     const Backend& backend() const { return *m_backend; }
     /// For measurements after the run (the stage machine no longer drives it).
     Backend& backend() { return *m_backend; }
@@ -76,7 +76,7 @@ private:
     StageRules m_rules;
     Observation m_last{};
     ClosedEnergyWatchdog m_energy_watchdog;
-    std::vector<StageProfile> m_profile;
+    StageProfiler m_profiler;
     double m_insert_seconds = 0;  ///< layer insertions so far (the profile's)
 };
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "core/vec3.hpp"
 
 namespace hopper {
@@ -25,6 +27,63 @@ void count_neighbours(const SimState& state, StageProfile& out) {
     out.contacts_per_grain = grains ? static_cast<double>(touching) / grains : 0;
 }
 
+namespace {
+
+void add(StageProfile& to, const StageProfile& d) {
+    to.wall += d.wall;
+    to.rebuild_wall += d.rebuild_wall;
+    to.check_wall += d.check_wall;
+    to.insert_wall += d.insert_wall;
+    to.steps += d.steps;
+    to.rebuilds += d.rebuilds;
+    to.insertions += d.insertions;
+}
+
+}  // namespace
+
+void StageProfiler::begin(Stage stage, const StepCounters& c, double rebuild_seconds, double insert_seconds) {
+    if (m_stages.empty() || m_stages.back().stage != stage) m_stages.push_back({.stage = stage});
+    m_stage = stage;
+    m_steps0 = c.step;
+    m_rebuilds0 = c.rebuilds;
+    m_last_exit0 = c.last_exit_step;
+    m_rebuild0 = rebuild_seconds;
+    m_insert0 = insert_seconds;
+}
+
+void StageProfiler::end(const StepCounters& c, double rebuild_seconds, double insert_seconds, double wall,
+                        double check_wall) {
+    StageProfile d;
+    d.wall = wall;
+    d.insert_wall = insert_seconds - m_insert0;
+    d.check_wall = check_wall - d.insert_wall;
+    d.insertions = insert_seconds > m_insert0;
+    d.rebuild_wall = std::max(rebuild_seconds - m_rebuild0, 0.0);
+    d.steps = c.step - m_steps0;
+    d.rebuilds = c.rebuilds - m_rebuilds0;
+    if (m_stage != Stage::Discharge) {
+        add(m_stages.back(), d);
+    } else if (c.last_exit_step > m_last_exit0) {  // an exit: the quiet time before it was flow
+        add(m_stages.back(), m_quiet);
+        add(m_stages.back(), d);
+        m_quiet = {.stage = Stage::Discharge, .clog_window = true};
+    } else {
+        add(m_quiet, d);
+    }
+}
+
+void StageProfiler::stage_ended(const SimState& state) {
+    count_neighbours(state, m_stages.back());
+    if (m_stage == Stage::Discharge) count_neighbours(state, m_quiet);
+}
+
+void StageProfiler::finish(EndReason reason) {
+    if (m_quiet.steps == 0) return;
+    if (reason == EndReason::Clogged) m_stages.push_back(m_quiet);
+    else add(m_stages.back(), m_quiet);
+    m_quiet = {.stage = Stage::Discharge, .clog_window = true};
+}
+
 std::string describe_stage_profile(const std::vector<StageProfile>& stages) {
     double total = 0;
     int64_t steps = 0, rebuilds = 0;
@@ -40,7 +99,7 @@ std::string describe_stage_profile(const std::vector<StageProfile>& stages) {
     auto share = [](double part, double whole) { return whole > 0 ? fmt::format("{:.0f} %", 100 * part / whole) : std::string("-"); };
     for (const StageProfile& s : stages) {
         out += fmt::format("| {} | {:.2f} s | {} | {} | {:.0f} | {} | {} | {} | {} | {} | {} | {:.1f} / {:.1f} |\n",
-                           stage_name(s.stage), s.wall, share(s.wall, total), s.steps,
+                           s.clog_window ? "clog window" : stage_name(s.stage), s.wall, share(s.wall, total), s.steps,
                            s.steps ? 1e6 * s.wall / s.steps : 0.0, s.rebuilds,
                            s.rebuilds ? fmt::format("{:.1f}", static_cast<double>(s.steps) / s.rebuilds) : "-",
                            share(s.rebuild_wall, s.wall), share(s.check_wall, s.wall),

@@ -116,7 +116,7 @@ TEST(Cli, InfoPrintsFeaturesTimestepAnalysisAndMemory) {
 TEST(Cli, ReplicaBenchShowsWhereEachStagesTimeWent) {
     const Output o = run_hopper("bench --replica --scene " + kTiny + " --threads 1");
     ASSERT_EQ(o.code, 0) << o.text;
-    for (const char* what : {"## 1 thread: s = ", "| pour | ", "| settle | ", "| discharge | ", "| all | ",
+    for (const char* what : {"## 1 thread: s = ", "| pour | ", "| settle | ", "| discharge | ", "| clog window | ", "| all | ",
                              "steps per rebuild", "rebuilds' share", "insertions (share)", "listed / touching"})
         EXPECT_NE(o.text.find(what), std::string::npos) << what << "\n" << o.text;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/stage_machine.hpp"
+#include "sim/stage_profile.hpp"
 
 using namespace hopper;
 
@@ -160,4 +161,37 @@ TEST(StageMachine, FixedOpeningTimeReplacesTheSettleRules) {
     // a pour that outlasts the fixed time opens at the first settle check
     StageState late;
     EXPECT_EQ(opening_step(settle_rules(0.1), late, [](int64_t) { return 10; }), 200);
+}
+
+// The profile's clog window (sim/stage_profile.hpp): the discharge intervals after the last
+// exit, split off when the run clogs, folded back when it ends otherwise.
+TEST(StageProfiler, TheClogWindowIsTheQuietEndOfAClog) {
+    auto run = [](EndReason reason) {
+        StageProfiler p;
+        StepCounters c;
+        auto interval = [&](Stage stage, int64_t steps, bool exit) {
+            p.begin(stage, c, 0, 0);
+            c.step += steps;
+            if (exit) c.last_exit_step = c.step;
+            p.end(c, 0, 0, 1e-3 * steps, 0);
+        };
+        interval(Stage::Pour, 100, false);
+        interval(Stage::Discharge, 100, true);
+        interval(Stage::Discharge, 100, false);  // quiet, then an exit: still the flow
+        interval(Stage::Discharge, 100, true);
+        interval(Stage::Discharge, 100, false);  // quiet to the end
+        interval(Stage::Discharge, 100, false);
+        p.finish(reason);
+        return p.stages();
+    };
+    const std::vector<StageProfile> clogged = run(EndReason::Clogged);
+    ASSERT_EQ(clogged.size(), 3u);
+    EXPECT_EQ(clogged[1].steps, 300);
+    EXPECT_FALSE(clogged[1].clog_window);
+    EXPECT_EQ(clogged[2].steps, 200);
+    EXPECT_TRUE(clogged[2].clog_window);
+    EXPECT_DOUBLE_EQ(clogged[2].wall, 0.2);
+    const std::vector<StageProfile> censored = run(EndReason::TimeLimit);
+    ASSERT_EQ(censored.size(), 2u);
+    EXPECT_EQ(censored[1].steps, 500);
 }
