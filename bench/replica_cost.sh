@@ -4,6 +4,7 @@
 #
 #   bash bench/replica_cost.sh WORKDIR [HOPPER]          HOPPER: default build/hopper
 #   BASELINE=OLD_HOPPER bash bench/replica_cost.sh ...   also the baseline binary, as it ran
+#   PYTHON=/usr/bin/python3 ...                          a Python with numpy and h5py
 #
 # 1. hopper bench --replica (replica 0, 1 and 2 threads) with the scene's skin 0.1 d and with
 #    neighbor_skin: auto: the per-stage profile of each.
@@ -30,7 +31,7 @@ t1=$(date +%s.%N)
     --overwrite --quiet --threads 1 --no-final-snapshot > /dev/null
 wait
 t2=$(date +%s.%N)
-python3 - "$work" "$t0" "$t1" "$t2" <<'PY'
+"${PYTHON:-python3}" - "$work" "$t0" "$t1" "$t2" <<'PY'
 import sys, h5py, numpy as np
 work, t0, t1, t2 = sys.argv[1], *map(float, sys.argv[2:])
 one = h5py.File(f"{work}/one_at_a_time.h5")["results"][...]
