@@ -23,7 +23,7 @@ namespace hopper::cuda {
 struct DeviceView;  ///< the kernels' plain-pointer view of an engine (device_engine_impl.cuh)
 
 /// Particles of R replica slots on one GPU, advanced together with the shared physics headers
-/// (docs/architecture.md "Replica pool"). Slot s holds the particles of one replica at indices
+/// (docs/architecture.md "Backend and replica pool interfaces"). Slot s holds the particles of one replica at indices
 /// [s * capacity, (s + 1) * capacity); each rebuild sorts them by cell within that range (an id
 /// array says who is where); cell keys carry the slot, so neighbour search never crosses
 /// replicas, and each slot has its own funnel, stage rules and stage

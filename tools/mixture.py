@@ -1,4 +1,4 @@
-"""The two-population model of avalanche sizes (docs/results.md, "The model of P(s)").
+"""The two-population model of avalanche sizes (docs/results.md, "Method").
 
 A replica's avalanche is one of two kinds: with probability w a start-up clog, in which each
 grain escapes with probability q1 before the first failure (geometric, mean m1 = q1/(1 - q1)),

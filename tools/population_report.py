@@ -1,4 +1,4 @@
-"""The two-population part of tools/report (docs/results.md, "The model of P(s)"): per
+"""The two-population part of tools/report (docs/results.md, "Method"): per
 configuration the one- and two-population fits (tools/mixture.py), their verdict and the chosen
 model's goodness of fit; per orifice series what diverges (the sustained flows' mean against a
 diverging and a non-diverging law), the collapse of the flows' distributions, the sample

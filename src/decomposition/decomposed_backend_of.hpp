@@ -19,7 +19,7 @@
 
 namespace hopper {
 
-/// The host side of one rank of a domain decomposition (docs/architecture.md "Domain decomposition"),
+/// The host side of one rank of a domain decomposition (src/decomposition/README.md),
 /// whichever backend steps the particles. The local state holds this rank's owned particles
 /// and its ghosts together, in id order, so index order is id order, rows are sorted by partner
 /// id and pairs are oriented by id as on one rank: a pair across a boundary is evaluated on

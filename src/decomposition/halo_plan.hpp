@@ -6,7 +6,7 @@
 
 namespace hopper {
 
-/// Who needs copies of a rank's particles (docs/architecture.md "Domain decomposition"). Coarse cells are
+/// Who needs copies of a rank's particles (src/decomposition/README.md). Coarse cells are
 /// at least the ghost width (2 r_max + skin) wide, so a particle can be within the ghost width
 /// of another rank's region only if that rank owns one of the 26 cells around the particle's
 /// cell: those ranks get it as a ghost. The plan is made at each neighbour rebuild and used

@@ -7,8 +7,7 @@
 
 namespace hopper {
 
-/// Coarse cells over the funnel, the unit of ownership in a domain decomposition (docs/architecture.md
-/// "Domain decomposition"). A cell is at least the ghost width (2 r_max + skin) wide, so a
+/// Coarse cells over the funnel, the unit of ownership in a domain decomposition (src/decomposition/README.md). A cell is at least the ghost width (2 r_max + skin) wide, so a
 /// rank's ghosts always come from the cells next to its own. Centres outside are clamped in.
 struct CoarseGrid {
     Vec3 origin{};

@@ -6,7 +6,7 @@
 
 namespace hopper {
 
-/// What a scene uses, derived once from the scene (docs/architecture.md "A scene pays only for the effects
+/// What a scene uses, derived once from the scene (docs/architecture.md "A scene pays only for what
 /// it uses"). Each field becomes a template parameter in dispatch_features().
 struct Features {
     bool friction = true;  ///< tangential history and rotation (mu > 0 anywhere)

@@ -34,8 +34,8 @@ inline std::size_t job_index(const std::vector<ReplicaJob>& jobs, const PoolImag
                    std::to_string(slot.configuration) + " is not among the replicas left to run");
 }
 
-/// Runs many replicas, each through its own stage machine to its own end (docs/architecture.md "Replica
-/// pool"). A replica's result depends only on its scene, seed and index, never on which slot
+/// Runs many replicas, each through its own stage machine to its own end (docs/architecture.md "Backend
+/// and replica pool interfaces"). A replica's result depends only on its scene, seed and index, never on which slot
 /// or batch ran it.
 class ReplicaPool {
 public:

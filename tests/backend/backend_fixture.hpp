@@ -1,5 +1,5 @@
 #pragma once
-// The fixture of the tests that run once per backend (docs/architecture.md "Tests"): the CPU backend and,
+// The fixture of the tests that run once per backend (README.md "Tests"): the CPU backend and,
 // in a CUDA build, the CUDA backend. Without a GPU the CUDA instances fail, unless the build
 // was configured with HOPPER_SKIP_GPU_TESTS=ON (CI).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// One test body for every backend (docs/architecture.md "Tests"): each test runs on the CPU backend and,
+// One test body for every backend (README.md "Tests"): each test runs on the CPU backend and,
 // in a CUDA build, on the CUDA backend, and compares with the CPU reference.
 #include <gtest/gtest.h>
 #include <fmt/format.h>
