@@ -181,7 +181,7 @@ if(HOPPER_PYTHON)
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py
                    ${PROJECT_SOURCE_DIR}/tools/report ${CMAKE_CURRENT_BINARY_DIR}/tools_mixture)
   set_tests_properties(tools_mixture_recovers_known_populations PROPERTIES LABELS tools)
-  # every `page.md "Section"` reference names a heading or bold title of that page
+  # every `<page>.md "<section>"` reference names a heading or bold title of that page
   add_test(NAME docs_section_references_resolve
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/section_references.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(docs_section_references_resolve PROPERTIES LABELS tools)

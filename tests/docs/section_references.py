@@ -1,4 +1,4 @@
-"""Every reference to a section of a markdown page, written `page.md "Section"` (or with a comma
+"""Every reference to a section of a markdown page, written `<page>.md "<section>"` (or with a comma
 or a parenthesis between), anywhere in the repository's sources, scripts and pages, must name a
 heading of that page or one of its bold run-in titles (`**Title.**`), or their first words. A page renamed or a
 section retitled otherwise leaves comments pointing nowhere.
