@@ -12,8 +12,8 @@ endif()
 # error, never silently dropped.
 set(HOPPER_ENABLE_CUDA AUTO CACHE STRING "Build the CUDA backend (cuda/): AUTO (when nvcc is found), ON or OFF")
 option(HOPPER_CUDA_FMAD "Let nvcc contract multiply-adds (off: GPU doubles round as the CPU's, bit for bit)" OFF)
-# 5 blocks of 128 threads per SM: at most 96 registers for the friction force kernel, which had
-# 94-96 until the friction_cap branch took it to 106 (4 blocks) and the pool 10 % slower
+# 5 blocks of 128 threads per SM: at most 96 registers for the friction force kernel; unbounded
+# it takes 106 (4 blocks) and the pool runs 10 % slower (bench/results/cuda.md)
 set(HOPPER_CUDA_FORCES_MIN_BLOCKS 5 CACHE STRING
     "Blocks per SM the force kernel's registers must allow (__launch_bounds__; 0: the compiler's choice)")
 option(HOPPER_SKIP_GPU_TESTS "Skip the CUDA backend tests (CI has no GPU); without it they fail when no GPU is found" OFF)

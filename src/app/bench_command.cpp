@@ -120,7 +120,7 @@ StageTimings time_stages(Backend& backend, const SimState& start, const BenchOpt
 /// writes the three wall histories, writes force and torque (293 B), and per listed partner
 /// reads its index and reads and writes the tangential history (52 B). The second half kick
 /// runs fused at the start of the next kick+drift, on the values that kernel loads anyway, so
-/// it adds nothing (the model counted 161 B for it until the tables of 2026-12-13).
+/// it adds nothing.
 double bytes_per_particle_step(double listed) { return 234 + 293 + 52 * listed; }
 
 /// The settling and discharge rows of one backend in the GPU one-scene table.

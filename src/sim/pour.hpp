@@ -34,7 +34,6 @@ public:
     Pourer(const SceneDesc& scene, uint32_t replica);
 
     int64_t inserted() const { return m_inserted; }
-    void set_inserted(int64_t n) { m_inserted = n; }  ///< restart
     bool done() const { return m_inserted >= floor_count() + m_scene.count; }
     /// The glued spheres of a rough floor come first (ids 0 .. floor_count() - 1), with the
     /// first batch; the poured grains follow.
