@@ -9,5 +9,6 @@ seed: 1
 sweep:
   young_modulus_scale: [0.001]
   settle.open_at: [1.0]
+  neighbor_skin: [auto]           # the same trajectories as 0.1 d, fewer rebuilds at this step
   discharge.stop_at_rest: [false]
   discharge.time_limit: [1.0]

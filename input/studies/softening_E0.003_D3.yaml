@@ -7,5 +7,6 @@ replicas: 200
 seed: 1
 sweep:
   young_modulus_scale: [0.003]
+  neighbor_skin: [auto]           # the same trajectories as 0.1 d, fewer rebuilds at this step
   discharge.stop_at_rest: [false]
   discharge.time_limit: [1.0]
