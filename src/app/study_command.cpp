@@ -13,7 +13,9 @@
 #include "backends/backend_factory.hpp"
 #include "core/build_id.hpp"
 #include "core/error.hpp"
+#include "io/hdf5_handle.hpp"
 #include "io/pool_image_file.hpp"
+#include "io/results_file.hpp"
 #include "io/study_file.hpp"
 #include "model/precision_check.hpp"
 #include "sim/pool_key.hpp"
@@ -139,7 +141,12 @@ int study_command(const StudyOptions& o) {
         }
     if (o.plan) {  // what is left, from the results file's rows if it exists; nothing written
         std::vector<ReplicaResult> known;
-        if (std::filesystem::exists(out)) known = StudyFile(out, st, comm.rank(), false, 5.0, true).rows();
+        if (std::filesystem::exists(out)) {
+            H5Handle f = h5_open_file(out, false);
+            if (!h5_has_attribute(f, "study_text") || h5_read_string_attribute(f, "study_text") != st.text)
+                throw RunError(out + " holds results of a different study (the study text differs)");
+            known = read_results(f);
+        }
         if (writer) fmt::print("{}", describe_study_cost(st, known, per_configuration(st, o), o.threads));
         return kExitOk;
     }

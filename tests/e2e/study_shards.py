@@ -34,7 +34,8 @@ def rows(path):
 
 
 plan = run("study", study, "--out", "whole.h5", "--plan", "--threads", "1")
-assert "6 replicas left" in plan and "(pack shared by 2)" in plan and not os.path.exists("whole.h5"), plan
+assert "6 replicas left" in plan and "(pack shared by 2)" in plan, plan
+assert not os.listdir("."), "--plan writes nothing"
 run("study", study, "--out", "whole.h5", "--quiet", "--threads", "1")
 plan = run("study", study, "--out", "whole.h5", "--plan", "--threads", "1")
 assert "0 replicas left" in plan and "3 rows" in plan, plan  # measured rows replace the model
