@@ -91,9 +91,9 @@ struct Columns {
             fail(s.path, line, "has " + std::to_string(f.size()) + " values for " + std::to_string(names.size()) + " columns");
         auto get = [&](int k) { return number(f[k], s.path, line, k + 1, names[k]); };
         PackParticle p;
-        const double id = get(id);
-        if (id != static_cast<double>(static_cast<int64_t>(id))) fail(s.path, line, "id is not an integer");
-        p.id = static_cast<int64_t>(id);
+        const double id_value = get(id);  // the id column (the local must not shadow it)
+        if (id_value != static_cast<double>(static_cast<int64_t>(id_value))) fail(s.path, line, "id is not an integer");
+        p.id = static_cast<int64_t>(id_value);
         p.position = s.length_unit * Vec3{get(x[0]), get(x[1]), get(x[2])} + s.offset;
         if (v[0] >= 0) p.velocity = s.length_unit * Vec3{get(v[0]), get(v[1]), get(v[2])};
         if (w[0] >= 0) p.angular_velocity = {get(w[0]), get(w[1]), get(w[2])};
@@ -184,6 +184,62 @@ std::vector<PackParticle> read_lammps(const PackFileSpec& s) {
     return chosen;
 }
 
+/// A LAMMPS data file of atom_style granular: the Atoms section (id type diameter density x y z,
+/// anything after them, e.g. image flags, ignored) and the Velocities section (id vx vy vz wx
+/// wy wz), each a keyword line, a blank line and then its rows until the next blank line.
+std::vector<PackParticle> read_lammps_data(const PackFileSpec& s) {
+    std::ifstream in(s.path);
+    std::string line;
+    int n = 0;
+    std::map<int64_t, std::size_t> index_of;
+    std::vector<PackParticle> out;
+    std::string section;
+    bool rows_started = false;
+    const std::vector<std::string> atoms{"id", "type", "diameter", "density", "x", "y", "z"};
+    const std::vector<std::string> vels{"id", "vx", "vy", "vz", "wx", "wy", "wz"};
+    while (std::getline(in, line)) {
+        ++n;
+        std::string t = trim(line.substr(0, line.find('#')));
+        if (t.empty()) {
+            if (rows_started) section.clear();  // a section's rows end at a blank line
+            continue;
+        }
+        if (std::isalpha(static_cast<unsigned char>(t[0]))) {
+            section = split(t, false).front();
+            rows_started = false;
+            continue;
+        }
+        if (section != "Atoms" && section != "Velocities") continue;  // the header, other sections
+        rows_started = true;
+        const std::vector<std::string> f = split(t, false);
+        const auto& names = section == "Atoms" ? atoms : vels;
+        if (f.size() < names.size())
+            fail(s.path, n, section + " row has " + std::to_string(f.size()) + " values; atom_style granular "
+                 "needs " + std::to_string(names.size()) + " (" + (section == "Atoms" ? "id type diameter density x y z"
+                                                                                     : "id vx vy vz wx wy wz") + ")");
+        auto get = [&](int k) { return number(f[k], s.path, n, k + 1, names[k]); };
+        const double idv = get(0);
+        if (idv != static_cast<double>(static_cast<int64_t>(idv))) fail(s.path, n, "id is not an integer");
+        const int64_t id = static_cast<int64_t>(idv);
+        if (section == "Atoms") {
+            if (index_of.count(id)) fail(s.path, n, "id " + std::to_string(id) + " is given twice");
+            PackParticle p;
+            p.id = id;
+            p.diameter = s.length_unit * get(2);
+            p.position = s.length_unit * Vec3{get(4), get(5), get(6)} + s.offset;
+            index_of[id] = out.size();
+            out.push_back(p);
+        } else {
+            const auto it = index_of.find(id);
+            if (it == index_of.end()) fail(s.path, n, "velocity of id " + std::to_string(id) + ", which Atoms lacks");
+            out[it->second].velocity = s.length_unit * Vec3{get(1), get(2), get(3)};
+            out[it->second].angular_velocity = {get(4), get(5), get(6)};
+        }
+    }
+    if (out.empty()) fail(s.path, 0, "has no Atoms section: not a LAMMPS data file of atom_style granular");
+    return out;
+}
+
 /// A hopper results file's snapshot (spec.step, or the last), without a rough floor's glued
 /// spheres; positions in metres (the unit and offset still apply).
 std::vector<PackParticle> read_hopper(const PackFileSpec& s) {
@@ -231,6 +287,7 @@ std::string pack_format_of(const std::string& path) {
     const std::string ext = lower(std::filesystem::path(path).extension().string());
     if (ext == ".csv") return "csv";
     if (ext == ".dump" || ext == ".lammpstrj" || ext == ".liggghts") return "lammps";
+    if (ext == ".data") return "lammps-data";
     if (ext == ".h5" || ext == ".hdf5") return "hopper";
     return "";
 }
@@ -241,8 +298,9 @@ std::vector<PackParticle> read_pack_file(const PackFileSpec& spec) {
     std::vector<PackParticle> out;
     if (format == "csv") out = read_csv(spec);
     else if (format == "lammps") out = read_lammps(spec);
+    else if (format == "lammps-data") out = read_lammps_data(spec);
     else if (format == "hopper") out = read_hopper(spec);
-    else fail(spec.path, 0, "unknown format '" + format + "': give pour.format (csv, lammps or hopper)");
+    else fail(spec.path, 0, "unknown format '" + format + "': give pour.format (csv, lammps, lammps-data or hopper)");
     std::stable_sort(out.begin(), out.end(), [](const PackParticle& a, const PackParticle& b) { return a.id < b.id; });
     for (std::size_t k = 1; k < out.size(); ++k)
         if (out[k].id == out[k - 1].id) fail(spec.path, 0, "id " + std::to_string(out[k].id) + " is given twice");

@@ -20,14 +20,14 @@ struct PackParticle {
 /// then `offset` [m] is added to the positions.
 struct PackFileSpec {
     std::string path;
-    std::string format;  ///< csv, lammps or hopper; empty: from the extension
+    std::string format;  ///< csv, lammps, lammps-data or hopper; empty: from the extension
     Real length_unit = 1;
     Vec3 offset{};
     int64_t step = -1;   ///< a LAMMPS dump's TIMESTEP or a hopper snapshot's step; -1: the last
 };
 
-/// The format a path's extension names (csv; dump, lammpstrj, liggghts: lammps; h5, hdf5:
-/// hopper), or "" when it names none.
+/// The format a path's extension names (csv; dump, lammpstrj, liggghts: lammps; data:
+/// lammps-data; h5, hdf5: hopper), or "" when it names none.
 std::string pack_format_of(const std::string& path);
 
 /// Reads the file. RunError names the file, the line (or dataset) and what is wrong: a missing
@@ -36,6 +36,9 @@ std::string pack_format_of(const std::string& path);
 ///   diameter or radius (any order, comma separated, '#' lines skipped);
 /// - lammps: a text dump (LAMMPS, LIGGGHTS) with ITEM: ATOMS and the columns id, x y z (or
 ///   xu yu zu), optionally vx vy vz, omegax omegay omegaz, radius or diameter;
+/// - lammps-data: a LAMMPS/LIGGGHTS data file of atom_style granular (read_data): its Atoms
+///   section, `id type diameter density x y z`, and its Velocities section, `id vx vy vz wx wy
+///   wz` (tools/to_liggghts writes one);
 /// - hopper: a results file's /snapshots/<step> (the glued spheres of a rough floor left out).
 std::vector<PackParticle> read_pack_file(const PackFileSpec& spec);
 

@@ -118,10 +118,11 @@ void read_pack_particles(YamlSection& pour, SceneDesc& s) {
     if (path.is_relative() && !s.path.empty()) path = std::filesystem::path(s.path).parent_path() / path;
     spec.path = path.string();
     spec.format = pour.text("format", "");
-    if (!spec.format.empty() && spec.format != "csv" && spec.format != "lammps" && spec.format != "hopper")
-        pour.fail("format", "'" + spec.format + "' is not a pack format: use csv, lammps or hopper");
+    if (!spec.format.empty() && spec.format != "csv" && spec.format != "lammps" && spec.format != "lammps-data" &&
+        spec.format != "hopper")
+        pour.fail("format", "'" + spec.format + "' is not a pack format: use csv, lammps, lammps-data or hopper");
     if (spec.format.empty() && pack_format_of(spec.path).empty())
-        pour.fail("file", "its extension names no format: give pour.format (csv, lammps or hopper)");
+        pour.fail("file", "its extension names no format: give pour.format (csv, lammps, lammps-data or hopper)");
     const std::string units = pour.text("units", "m");
     if (units == "m") spec.length_unit = 1;
     else if (units == "mm") spec.length_unit = 1e-3;
