@@ -176,6 +176,12 @@ if(HOPPER_PYTHON)
   hopper_tool_test(tools_packing_counts_a_known_lattice packing)
   hopper_tool_test(tools_time_limit_recensors_as_a_shorter_limit_would time_limit)
   hopper_tool_test(tools_ladder_picks_the_softest_agreeing_setting ladder)
+  # a hopper pack as a LIGGGHTS data file and deck, read back by hopper exactly
+  add_test(NAME tools_to_liggghts_round_trips_a_pack
+           COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_to_liggghts.py
+                   ${PROJECT_SOURCE_DIR}/tools/to_liggghts $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/tools_to_liggghts)
+  set_tests_properties(tools_to_liggghts_round_trips_a_pack PROPERTIES LABELS tools)
   # the two-population model: known parameters recovered, verdicts, a broken estimator caught
   add_test(NAME tools_mixture_recovers_known_populations
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py

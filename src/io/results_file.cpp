@@ -138,7 +138,10 @@ void write_scene_attributes(hid_t obj, const SceneDesc& s) {
         {"young_modulus", s.particle.young_modulus}, {"young_modulus_scale", s.young_modulus_scale},
         {"restitution", s.particle.restitution}, {"friction", s.particle.friction},
         {"gravity", s.gravity}, {"exit_depth", s.exit_depth}, {"clog_window", s.clog_window},
-        {"time_limit", s.discharge_time_limit}};
+        {"time_limit", s.discharge_time_limit}, {"poisson_ratio", s.particle.poisson_ratio},
+        {"wall_young_modulus", s.wall.young_modulus}, {"wall_poisson_ratio", s.wall.poisson_ratio},
+        {"wall_restitution", s.wall.restitution}, {"wall_friction", s.wall.friction},
+        {"neighbor_skin", s.neighbor_skin}, {"friction_cap_spring", s.cap_spring_only ? 1.0 : 0.0}};
     for (const auto& [name, value] : values) h5_write_attribute(obj, name, value);
     h5_write_attribute(obj, "particle_count", s.count);
     h5_write_attribute(obj, "rough_floor", static_cast<int64_t>(s.rough_floor));

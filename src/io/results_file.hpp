@@ -39,7 +39,9 @@ std::vector<ReplicaResult> read_results(hid_t file);
 /// The scene's geometry and parameters as attributes of `obj` (SI units), for the tools:
 /// particle_diameter, particle_density, particle_count, funnel_diameter, orifice_diameter,
 /// cone_angle (deg), rough_floor (0/1), time_step, young_modulus (after young_modulus_scale),
-/// young_modulus_scale, restitution, friction, gravity, exit_depth, clog_window, time_limit.
+/// young_modulus_scale, restitution, friction, gravity, exit_depth, clog_window, time_limit,
+/// poisson_ratio, wall_young_modulus (inf: rigid), wall_poisson_ratio, wall_restitution,
+/// wall_friction, neighbor_skin, friction_cap_spring (1: the cap on the spring alone).
 void write_scene_attributes(hid_t obj, const SceneDesc& scene);
 
 }  // namespace hopper

@@ -182,3 +182,36 @@ TEST(PackFile, AHundredThousandGrainsLoadInSeconds) {
     EXPECT_LT(seconds, 20.0) << "a quadratic check would take hours";
     std::printf("100,000 grains read and checked in %.2f s\n", seconds);
 }
+
+TEST(PackFile, LammpsDataFileOfAtomStyleGranular) {
+    {
+        std::ofstream f(kDir + "/pack.data");
+        f << "a pack\n\n2 atoms\n1 atom types\n\n-8 8 xlo xhi\n-8 8 ylo yhi\n-1 30 zlo zhi\n\nAtoms\n\n"
+             "7 1 1.0 2500 0 0 5 0 0 0\n3 1 1.0 2500 2 0 5\n\nVelocities\n\n3 0.1 0 0 0 0 2\n7 0 0 -0.5 1 0 0\n";
+    }
+    const SceneDesc s = parse_scene(scene_with("  mode: file\n  file: pack.data\n  units: mm\n"), kDir + "/pack_scene.yaml");
+    ASSERT_EQ(s.count, 2);
+    EXPECT_EQ(s.given[0].source_id, 3);  // sorted by id
+    EXPECT_DOUBLE_EQ(s.given[0].position.x, 2e-3);
+    EXPECT_DOUBLE_EQ(s.given[0].velocity.x, 1e-4);  // mm/s
+    EXPECT_DOUBLE_EQ(s.given[0].angular_velocity.z, 2);
+    EXPECT_DOUBLE_EQ(s.given[1].velocity.z, -5e-4);
+    {
+        std::ofstream f(kDir + "/short.data");
+        f << "a pack\n\n1 atoms\n\nAtoms\n\n1 1 1.0 0 0 5\n";
+    }
+    EXPECT_NE(error_of(scene_with("  mode: file\n  file: short.data\n")).find("short.data:7: Atoms row has 6 values"),
+              std::string::npos) << error_of(scene_with("  mode: file\n  file: short.data\n"));
+}
+
+TEST(PackFile, TheIdColumnNeedNotComeFirst) {
+    {
+        std::ofstream f(kDir + "/id_last.csv");
+        f << "x,y,z,id\n0,0,5e-3,42\n0.002,0,5e-3,17\n";
+    }
+    const SceneDesc s = parse_scene(scene_with("  mode: file\n  file: id_last.csv\n"), kDir + "/pack_scene.yaml");
+    ASSERT_EQ(s.count, 2);
+    EXPECT_EQ(s.given[0].source_id, 17);
+    EXPECT_DOUBLE_EQ(s.given[0].position.x, 0.002);
+    EXPECT_EQ(s.given[1].source_id, 42);
+}
