@@ -182,6 +182,11 @@ if(HOPPER_PYTHON)
                    ${PROJECT_SOURCE_DIR}/tools/to_liggghts $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/tools_to_liggghts)
   set_tests_properties(tools_to_liggghts_round_trips_a_pack PROPERTIES LABELS tools)
+  # a LIGGGHTS dump judged by hopper's clog rules, and the two codes' rows compared
+  add_test(NAME tools_cross_code_counts_known_runs
+           COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cross_code.py
+                   ${PROJECT_SOURCE_DIR}/tools ${CMAKE_CURRENT_BINARY_DIR}/tools_cross_code)
+  set_tests_properties(tools_cross_code_counts_known_runs PROPERTIES LABELS tools)
   # the two-population model: known parameters recovered, verdicts, a broken estimator caught
   add_test(NAME tools_mixture_recovers_known_populations
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py

@@ -141,7 +141,8 @@ void write_scene_attributes(hid_t obj, const SceneDesc& s) {
         {"time_limit", s.discharge_time_limit}, {"poisson_ratio", s.particle.poisson_ratio},
         {"wall_young_modulus", s.wall.young_modulus}, {"wall_poisson_ratio", s.wall.poisson_ratio},
         {"wall_restitution", s.wall.restitution}, {"wall_friction", s.wall.friction},
-        {"neighbor_skin", s.neighbor_skin}, {"friction_cap_spring", s.cap_spring_only ? 1.0 : 0.0}};
+        {"neighbor_skin", s.neighbor_skin}, {"friction_cap_spring", s.cap_spring_only ? 1.0 : 0.0},
+        {"clog_speed", s.clog_speed}, {"clog_region", s.clog_region}, {"removal_depth", s.removal_depth}};
     for (const auto& [name, value] : values) h5_write_attribute(obj, name, value);
     h5_write_attribute(obj, "particle_count", s.count);
     h5_write_attribute(obj, "rough_floor", static_cast<int64_t>(s.rough_floor));

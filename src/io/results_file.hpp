@@ -41,7 +41,8 @@ std::vector<ReplicaResult> read_results(hid_t file);
 /// cone_angle (deg), rough_floor (0/1), time_step, young_modulus (after young_modulus_scale),
 /// young_modulus_scale, restitution, friction, gravity, exit_depth, clog_window, time_limit,
 /// poisson_ratio, wall_young_modulus (inf: rigid), wall_poisson_ratio, wall_restitution,
-/// wall_friction, neighbor_skin, friction_cap_spring (1: the cap on the spring alone).
+/// wall_friction, neighbor_skin, friction_cap_spring (1: the cap on the spring alone),
+/// clog_speed, clog_region (orifice diameters), removal_depth.
 void write_scene_attributes(hid_t obj, const SceneDesc& scene);
 
 }  // namespace hopper

@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""The same packs discharged by hopper and by LIGGGHTS (docs/validation.md, "Cross-code:
+LIGGGHTS on identical packs"). For each pack k (pour.seed k of the scene): hopper pours and
+settles it (stages pour and settle, the pack at the opening kept as a snapshot); hopper opens
+it with each friction cap (`pour.mode: file`, the full clog window); LIGGGHTS opens it
+(tools/to_liggghts, `liggghts -in in.discharge`) and tools/dump_discharge applies hopper's clog
+rules to its dump. One CSV row per pack and code; tools/cross_code compares them.
+
+    liggghts_discharge.py SCENE.yaml WORKDIR FIRST_SEED COUNT [--hopper build/hopper]
+
+SCENE is the study scene as the comparison runs it (e.g. input/flat_D3.yaml softened to
+E x 0.001 with a 1 s time limit). A pack already done (its row in WORKDIR/rows.csv) is skipped,
+so the same command continues an interrupted comparison.
+"""
+import argparse
+import csv
+import os
+import subprocess
+import sys
+
+import h5py
+import yaml
+
+here = os.path.dirname(os.path.abspath(__file__))
+tools = os.path.join(here, "..", "..", "tools")
+FIELDS = ["pack", "code", "avalanche_size", "clog_time", "censored"]
+
+
+def write_scene(path, scene):
+    with open(path, "w") as f:
+        yaml.safe_dump(scene, f, sort_keys=False)
+
+
+def hopper_row(hopper, scene_path, out):
+    subprocess.run([hopper, "run", scene_path, "--out", out, "--overwrite", "--quiet", "--threads", "2",
+                    "--no-final-snapshot"], check=True, capture_output=True)
+    with h5py.File(out) as f:
+        r = f["results"][0]
+        return dict(avalanche_size=int(r["avalanche_size"]), clog_time=float(r["clog_time"]), censored=int(r["censored"]))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scene")
+    ap.add_argument("work")
+    ap.add_argument("first", type=int)
+    ap.add_argument("count", type=int)
+    ap.add_argument("--hopper", default=os.path.join(here, "..", "..", "build", "hopper"))
+    ap.add_argument("--liggghts", default="liggghts")
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    base = yaml.safe_load(open(a.scene))
+    base.setdefault("discharge", {})["stop_at_rest"] = False  # the full window, as the dump's analysis
+    rows_path = os.path.join(a.work, "rows.csv")
+    done = set()
+    if os.path.exists(rows_path):
+        done = {(int(r["pack"]), r["code"]) for r in csv.DictReader(open(rows_path))}
+    new_file = not os.path.exists(rows_path)
+    with open(rows_path, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS)
+        if new_file:
+            w.writeheader()
+        for seed in range(a.first, a.first + a.count):
+            d = os.path.join(a.work, f"pack_{seed}")
+            os.makedirs(d, exist_ok=True)
+            pack = os.path.join(d, "pack.h5")
+            if not os.path.exists(pack):
+                scene = yaml.safe_load(yaml.safe_dump(base))
+                scene.setdefault("pour", {})["seed"] = seed
+                scene["stages"] = ["pour", "settle"]
+                write_scene(os.path.join(d, "pack.yaml"), scene)
+                subprocess.run([a.hopper, "run", os.path.join(d, "pack.yaml"), "--out", pack, "--overwrite",
+                                "--quiet", "--threads", "2", "--stage-snapshots"], check=True, capture_output=True)
+            for cap in ("total", "spring"):
+                code = f"hopper-{cap}"
+                if (seed, code) in done:
+                    continue
+                scene = yaml.safe_load(yaml.safe_dump(base))
+                scene["particles"].pop("count", None)
+                # a softened pile's resting contacts overlap more than the default tolerance
+                scene["pour"] = {"mode": "file", "file": "pack.h5", "overlap_tolerance": "0.05 d"}
+                scene["stages"] = ["pour", "discharge"]
+                scene.setdefault("contact", {})["friction_cap"] = cap
+                write_scene(os.path.join(d, f"open_{cap}.yaml"), scene)
+                row = hopper_row(a.hopper, os.path.join(d, f"open_{cap}.yaml"), os.path.join(d, f"open_{cap}.h5"))
+                w.writerow(dict(pack=seed, code=code, **row))
+                f.flush()
+            if (seed, "liggghts") not in done:
+                lig = os.path.join(d, "liggghts")
+                subprocess.run([sys.executable, os.path.join(tools, "to_liggghts"), pack, lig], check=True,
+                               capture_output=True)
+                subprocess.run([a.liggghts, "-in", "in.discharge"], cwd=lig, check=True, capture_output=True)
+                sys.path.insert(0, tools)
+                out = subprocess.run([sys.executable, os.path.join(tools, "dump_discharge"), lig, "--csv",
+                                      os.path.join(lig, "row.csv")], check=True, capture_output=True, text=True)
+                r = next(csv.DictReader(open(os.path.join(lig, "row.csv"))))
+                w.writerow(dict(pack=seed, code="liggghts", avalanche_size=r["avalanche_size"],
+                                clog_time=r["clog_time"], censored=r["censored"]))
+                f.flush()
+                os.remove(os.path.join(lig, "dump.discharge"))  # large; its row is kept
+            print(f"pack {seed} done", flush=True)
+
+
+if __name__ == "__main__":
+    main()
