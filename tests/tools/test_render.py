@@ -19,7 +19,7 @@ d = 1e-3
 path = os.path.join(work, "run.h5")
 rng = np.random.default_rng(3)
 n = 60
-x = np.column_stack([rng.uniform(-6.5, -1.0, n) * d, rng.uniform(-0.5, 0.5, n) * d, rng.uniform(0.5, 12, n) * d])
+x = np.column_stack([rng.uniform(-6.5, -2.5, n) * d, rng.uniform(-0.5, 0.5, n) * d, rng.uniform(0.5, 12, n) * d])
 x = np.vstack([x, [[3 * d, 5 * d, 3 * d]]])  # off the slab (|y| = 5 d), right of the axis
 with h5py.File(path, "w") as f:
     f.attrs.update(particle_diameter=d, particle_count=len(x), funnel_diameter=15 * d, orifice_diameter=3 * d,
@@ -65,6 +65,27 @@ frames = os.path.join(work, "frames")
 subprocess.run([sys.executable, render, path, "--frames", frames], check=True)
 if not os.path.exists(os.path.join(frames, "frame_00000.png")):
     failures.append("no frame written")
+# the colour scale: the 99th percentile of the slab's speeds, not its fastest grain; the arch
+with h5py.File(path, "r+") as f:
+    g = f["snapshots/000000100000"]
+    v = g["velocity"][...]
+    v[0] = [0, 0, -3.0]  # one grain falling fast
+    g["velocity"][...] = v
+    x = g["position"][...]
+    x[1:4] = [[-1.0 * d, 0, 0.5 * d], [0.0, 0, 0.6 * d], [1.0 * d, 0, 0.55 * d]]  # three over the orifice
+    g["position"][...] = x
+out = subprocess.run([sys.executable, render, path, "--out", slab, "--arch"], check=True, capture_output=True,
+                     text=True).stdout
+print(out.strip())
+with h5py.File(path, "r") as f:
+    g = f["snapshots/000000100000"]
+    speed = np.linalg.norm(g["velocity"][...], axis=1)
+    in_slab = np.abs(g["position"][:, 1]) < d
+expected = np.percentile(speed[in_slab], 99)
+if f"to {expected:.4g} (1 grains above it)" not in out:
+    failures.append(f"the colour scale does not end at the 99th percentile {expected:.4g}: {out}")
+if "; 3 grains of the arch outlined" not in out:
+    failures.append(f"the three grains over the orifice are not the arch: {out}")
 if failures:
     sys.exit("; ".join(failures))
 print("render: all checks passed")
