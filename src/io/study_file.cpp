@@ -98,6 +98,16 @@ void write_configurations(hid_t file, const StudyDesc& st) {
     for (const StudyConfiguration& c : st.configurations) {
         H5Handle g = h5_open_or_create_group(scenes, std::to_string(c.index));
         h5_write_string_attribute(g, "label", c.label);
+        // the first configuration whose pack this one opens (-1: a pack of its own), so that
+        // an analysis resamples configurations that share packs by replica index together
+        int64_t pack = -1;
+        if (!c.pack_key.empty())
+            for (const StudyConfiguration& o : st.configurations)
+                if (o.pack_key == c.pack_key) {
+                    pack = o.index;
+                    break;
+                }
+        h5_write_attribute(g, "pack", pack);
         h5_write_string_attribute(g, "scene_text", c.scene.text);
         write_scene_attributes(g, c.scene);
     }

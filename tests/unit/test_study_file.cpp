@@ -1,10 +1,12 @@
 // The study results file's durability: rows come back from the journal when the HDF5 file is
 // behind, a torn last journal record (a kill in mid-write) is dropped, and a file or journal
-// of another study is refused, and so is one written by another build unless accepted.
+// of another study is refused, and so is one written by another build unless accepted; each
+// configuration names the configuration whose packs it shares.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/build_id.hpp"
 #include "core/error.hpp"
@@ -103,6 +105,32 @@ TEST(StudyFile, AnotherBuildIsRefusedUnlessAcceptedAndThenListed) {
     StudyFile same(path, st, 0, true);  // now this build's own file: no flag needed
     EXPECT_EQ(same.rows().size(), 2u);
     same.finish();
+    std::filesystem::remove(path);
+}
+
+TEST(StudyFile, EachConfigurationNamesThePackItOpens) {
+    const std::string path = (std::filesystem::temp_directory_path() / "hopper_study_pack_test.h5").string();
+    std::filesystem::remove(path);
+    // the orifice and the discharge keys leave the pack as it is; the stiffness pours another
+    const StudyDesc st = smoke("sweep:\n  young_modulus_scale: [1.0, 0.5]\n"
+                               "  funnel.orifice_diameter: [2.4 d, 2.6 d]\n");
+    ASSERT_EQ(st.configurations.size(), 4u);
+    {
+        StudyFile f(path, st, 0, true);
+        f.finish();
+    }
+    H5Handle file = h5_open_file(path, false);
+    std::vector<int64_t> pack;
+    for (const StudyConfiguration& c : st.configurations) {
+        H5Handle g(H5Gopen2(file, ("scenes/" + std::to_string(c.index)).c_str(), H5P_DEFAULT), "scene group");
+        pack.push_back(h5_read_int_attribute(g, "pack"));
+    }
+    for (size_t i = 0; i < pack.size(); ++i)
+        for (size_t j = 0; j < pack.size(); ++j) {
+            const bool same_pack = st.configurations[i].pack_key == st.configurations[j].pack_key;
+            EXPECT_EQ(pack[i] == pack[j], same_pack) << "configurations " << i << " and " << j;
+        }
+    EXPECT_EQ(std::set<int64_t>(pack.begin(), pack.end()).size(), 2u) << "two stiffnesses, two packs";
     std::filesystem::remove(path);
 }
 
