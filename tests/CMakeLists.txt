@@ -188,6 +188,9 @@ if(HOPPER_PYTHON)
                    ${PROJECT_SOURCE_DIR}/tools ${CMAKE_CURRENT_BINARY_DIR}/tools_cross_code)
   set_tests_properties(tools_cross_code_counts_known_runs PROPERTIES LABELS tools)
   # the two-population model: known parameters recovered, verdicts, a broken estimator caught
+  add_test(NAME tools_resampling_keeps_the_pairing
+           COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_resampling.py ${PROJECT_SOURCE_DIR}/tools)
+  set_tests_properties(tools_resampling_keeps_the_pairing PROPERTIES LABELS tools)
   add_test(NAME tools_mixture_recovers_known_populations
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py
                    ${PROJECT_SOURCE_DIR}/tools/report ${CMAKE_CURRENT_BINARY_DIR}/tools_mixture)

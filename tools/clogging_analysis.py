@@ -165,33 +165,63 @@ def complete_prefix(replicas):
     return k
 
 
+def _pack_by_label(configs, study_text):
+    """Which configurations share packs, for results files written before the scenes' "pack"
+    attribute: the study's rule (src/study/study.cpp, set_pack) read off the labels. With
+    shared packs on (the default), configurations without a cone whose swept keys differ
+    only in the orifice and the discharge stage open the same packs."""
+    if "shared_pack: false" in study_text:
+        return {k: -1 for k in configs}
+    key_of = {}
+    for k, c in configs.items():
+        items = [part.strip() for part in c["label"].split(",")]
+        kept = tuple(sorted(i for i in items if not (i.startswith("funnel.orifice_diameter")
+                                                     or i.startswith("discharge."))))
+        key_of[k] = None if c["theta"] > 0 else kept
+    first = {}
+    return {k: (-1 if key is None else first.setdefault(key, k)) for k, key in sorted(key_of.items())}
+
+
 def load(paths, prefix_only=True):
     """Configurations (dicts) and, per configuration, the clogged replicas' sizes and the
     censored replicas' exits (each an int64 array).
     Several files of the same study (e.g. split runs) are merged by configuration index. With
     `prefix_only`, only each configuration's complete prefix of replica indices is counted
-    (complete_prefix); configs[k]["set_aside"] says how many rows were left out."""
+    (complete_prefix); configs[k]["set_aside"] says how many rows were left out. configs[k]
+    also holds "pack" (the configuration whose packs it opens, -1 for packs of its own) and
+    "table" (the kept replica indices and their rows (size, censored), for resampling)."""
     configs, rows = {}, defaultdict(list)
     for path in paths:
         with h5py.File(path, "r") as f:
+            study_text = f.attrs.get("study_text", b"")
+            study_text = study_text.decode() if isinstance(study_text, bytes) else str(study_text)
+            packs = {}
             for c in f["configurations"][...]:
                 k = int(c["index"])
-                label = f["scenes"][str(k)].attrs["label"]
+                attrs = f["scenes"][str(k)].attrs
+                label = attrs["label"]
                 configs[k] = dict(index=k, D=c["orifice_diameter"] / c["diameter"], d=float(c["diameter"]),
                                   theta=float(c["cone_angle"]), N=int(c["particles"]),
                                   label=label.decode() if isinstance(label, bytes) else str(label),
                                   set_aside=0)
+                packs[k] = int(attrs["pack"]) if "pack" in attrs else None
+            if any(p is None for p in packs.values()):
+                packs = _pack_by_label({k: configs[k] for k in packs}, study_text)
+            for k, p in packs.items():
+                configs[k]["pack"] = p
             for r in f["results"][...]:
                 rows[int(r["configuration"])].append(
                     (int(r["replica"]), bool(r["censored"]), int(r["avalanche_size"])))
     sizes, censored = {}, defaultdict(lambda: np.array([], dtype=np.int64))
     for k, rs in rows.items():
         limit = complete_prefix(r for r, _, _ in rs) if prefix_only else float("inf")
-        kept = [(c, s) for r, c, s in rs if r < limit]
+        kept = sorted((r, c, s) for r, c, s in rs if r < limit)
         if k in configs:
             configs[k]["set_aside"] = len(rs) - len(kept)
-        censored[k] = np.array([s for c, s in kept if c], dtype=np.int64)
-        sizes[k] = np.array([s for c, s in kept if not c], dtype=np.int64)
+            configs[k]["table"] = (np.array([r for r, _, _ in kept], dtype=np.int64),
+                                   np.array([(s, int(c)) for _, c, s in kept], dtype=np.int64).reshape(-1, 2))
+        censored[k] = np.array([s for _, c, s in kept if c], dtype=np.int64)
+        sizes[k] = np.array([s for _, c, s in kept if not c], dtype=np.int64)
     return configs, sizes, censored
 
 

@@ -1,339 +1,354 @@
-"""The two-population model of avalanche sizes (docs/results.md, "Method").
+"""Models of one configuration's avalanche sizes, with censoring (docs/results.md, "Method").
 
-A replica's avalanche is one of two kinds: with probability w a start-up clog, in which each
-grain escapes with probability q1 before the first failure (geometric, mean m1 = q1/(1 - q1)),
-else a sustained flow with q2 and mean m2 > m1. A clogged replica of size s has likelihood
-    w (1 - q1) q1^s + (1 - w) (1 - q2) q2^s,
+A replica either clogs at start-up or becomes a sustained flow that leaves at the steady rate
+until a much later clog. With probability w (the flows' share) it is a flow, geometric with
+mean m2 (each grain escapes with the same probability); else a start-up clog, whose size
+follows a start-up law f of tools/count_laws.py (the geometric, or a law with its mode away
+from zero: the discretised lognormal or the negative binomial). A clogged replica of size s
+has likelihood
+    (1 - w) f(s) + w (1 - q2) q2^s,             q2 = m2 / (1 + m2),
 a censored one that let c grains out before the time limit (or emptied the funnel) says only
 s >= c:
-    w q1^c + (1 - w) q2^c.
-The one-population model (independent escape, clogging_analysis.censored_mean) is w = 1.
+    (1 - w) F(S >= c) + w q2^c.
+The flows are the longer population: a start-up law whose mean exceeds m2 is not allowed. A
+single population of any of the laws is the other kind of model.
 
-fit_one / fit_two give maximum-likelihood fits with Wald intervals (observed information, on
-log m and logit w); compare() gives the likelihood-ratio and BIC verdict; gof() a chi-square
-goodness of fit over bins of the fitted model, the censored replicas in a bin of their own;
-sample a draw from either model with censoring (the tests' synthetic studies).
+select() fits every single law and every mixture by maximum likelihood, takes the best of each
+kind by AIC, and tests the mixture against the single law by the likelihood ratio, its null
+distribution from a parametric bootstrap under the fitted single law. profile() gives the
+profile-likelihood interval of w, the start-up median and mean and the flows' mean, open-ended
+where the likelihood does not bound it. gof() is a chi-square goodness of fit; sample() draws a
+synthetic configuration; fit_laws() fits the flows' mean against D.
 """
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import optimize, stats
 
+import count_laws as cl
+
 Z95 = 1.959964
+CHI2_95 = 3.841459  # 2 delta log L of a 95 % profile interval (one parameter)
 
 
-def _log_geometric(s, m):
-    """log P(S = s) and log P(S >= s) of the geometric law of mean m."""
-    log_q, log_1mq = -math.log1p(1 / m), -math.log1p(m)  # q = m / (1 + m), stable for any m > 0
-    return s * log_q + log_1mq, s * log_q
+@dataclass
+class Data:
+    """A configuration's replicas, as distinct values with their counts."""
+    clogged: np.ndarray
+    clogged_count: np.ndarray
+    censored: np.ndarray
+    censored_count: np.ndarray
+    n: int
+    bound: int  # the fewest exits a censored replica had (the particles, without any)
+
+    @property
+    def sizes(self):
+        return np.concatenate([np.repeat(self.clogged, self.clogged_count.astype(np.int64)),
+                               np.repeat(self.censored, self.censored_count.astype(np.int64))])
 
 
-def loglik_one(m, clogged, censored):
-    if m <= 0:
-        return -math.inf if len(censored) and np.any(censored > 0) else 0.0
-    lp, _ = _log_geometric(clogged, m)
-    _, ls = _log_geometric(censored, m)
-    return float(np.sum(lp) + np.sum(ls))
-
-
-def _component_logs(params, clogged, censored):
-    """Per replica, log of each population's term (weight included): arrays (n, 2)."""
-    w, m1, m2 = params
-    out = []
-    for s, cens in ((clogged, False), (censored, True)):
-        cols = []
-        for weight, m in ((w, m1), (1 - w, m2)):
-            lp, ls = _log_geometric(s.astype(float), m)
-            cols.append(math.log(weight) + (ls if cens else lp))
-        out.append(np.column_stack(cols) if len(s) else np.zeros((0, 2)))
-    return out
-
-
-def loglik_two(params, clogged, censored):
-    w, m1, m2 = params
-    if not (0 < w < 1 and m1 > 0 and m2 > 0):
-        return -math.inf
-    return float(sum(np.sum(np.logaddexp(a[:, 0], a[:, 1])) for a in _component_logs(params, clogged, censored)))
-
-
-def _wald(value, se_transformed, transform):
-    """An interval of `value` from the standard error of its transformed form."""
-    if transform == "log":
-        t = math.log(value)
-        return math.exp(t - Z95 * se_transformed), math.exp(t + Z95 * se_transformed)
-    t = math.log(value / (1 - value))
-    lo, hi = (min(max(x, -700.0), 700.0) for x in (t - Z95 * se_transformed, t + Z95 * se_transformed))
-    return 1 / (1 + math.exp(-lo)), 1 / (1 + math.exp(-hi))
-
-
-def fit_one(clogged, censored):
-    """Independent escape: {m, m_lo, m_hi, loglik}; m = every escape over the clogs."""
+def data(clogged, censored, bound=None):
     clogged = np.asarray(clogged, dtype=np.int64)
     censored = np.asarray(censored, dtype=np.int64)
-    n = len(clogged)
-    escapes = float(clogged.sum() + censored.sum())
-    if n == 0:
-        return dict(m=math.inf, m_lo=math.nan, m_hi=math.inf, loglik=0.0, n=0)
-    m = escapes / n
-    if m == 0:
-        return dict(m=0.0, m_lo=0.0, m_hi=0.0, loglik=0.0, n=n)
-    # Fisher information of log m: n (1 + m)^-1 m ... from I(q) = E/q^2 + n/(1-q)^2
-    q = m / (1 + m)
-    info_q = escapes / q**2 + n / (1 - q) ** 2
-    se_log_m = (1 / (1 - q) ** 2 / math.sqrt(info_q)) / m
-    lo, hi = _wald(m, se_log_m, "log")
-    return dict(m=m, m_lo=lo, m_hi=hi, loglik=loglik_one(m, clogged, censored), n=n)
+    cu, cc = np.unique(clogged, return_counts=True)
+    su, sc = np.unique(censored, return_counts=True)
+    if bound is None:
+        bound = int(censored.min()) if len(censored) else int(clogged.max(initial=0)) + 1
+    return Data(cu.astype(float), cc.astype(float), su.astype(float), sc.astype(float),
+                len(clogged) + len(censored), int(bound))
 
 
-def _em(clogged, censored, start, iterations=400, tol=1e-9):
-    """EM for the mixture from `start` = (w, m1, m2)."""
-    w, m1, m2 = start
-    esc = np.concatenate([clogged, censored]).astype(float)
-    fail = np.concatenate([np.ones(len(clogged)), np.zeros(len(censored))])
-    last = -math.inf
-    for _ in range(iterations):
-        a, b = _component_logs((w, m1, m2), clogged, censored)
-        logs = np.vstack([a, b])
-        norm = np.logaddexp(logs[:, 0], logs[:, 1])
-        r = np.exp(logs[:, 0] - norm)  # responsibility of the start-up population
-        ll = float(norm.sum())
-        w = min(max(r.mean(), 1e-9), 1 - 1e-9)
-        f1, f2 = np.sum(r * fail), np.sum((1 - r) * fail)
-        e1, e2 = np.sum(r * esc), np.sum((1 - r) * esc)
-        m1 = max(e1 / max(f1, 1e-12), 1e-9)
-        m2 = max(e2 / max(f2, 1e-12), 1e-9)
-        if ll - last < tol * max(1.0, abs(ll)):
-            break
-        last = ll
-    if m1 > m2:  # name the populations: start-up is the short one
-        w, m1, m2 = 1 - w, m2, m1
-    return (w, m1, m2), loglik_two((w, m1, m2), clogged, censored)
+class Model:
+    """A single law (t = the law's parameters) or a mixture with geometric flows
+    (t = [logit w, the start-up law's parameters, log m2])."""
 
+    def __init__(self, law, mixture):
+        self.law, self.mixture = law, mixture
+        self.n_params = law.n_params + (2 if mixture else 0)
+        self.name = f"{law.name} start-up + geometric flows" if mixture else f"one {law.name}"
+        self.location = 1 if mixture else 0  # the coordinate that moves the start-up law
+        self.quantities = (("flow_share", "startup_median", "startup_mean", "flow_mean") if mixture
+                           else ("startup_median", "startup_mean"))
 
-def fit_two(clogged, censored, intervals=True):
-    """The two-population fit: {w, m1, m2, their _lo/_hi (with `intervals`), loglik,
-    responsibilities of the clogged replicas (start-up)}; None with fewer than 4 clogs."""
-    clogged = np.asarray(clogged, dtype=np.int64)
-    censored = np.asarray(censored, dtype=np.int64)
-    if len(clogged) < 4:
-        return None
-    allsizes = np.concatenate([clogged, censored]).astype(float)
-    med = max(np.median(allsizes), 1.0)
-    best = None
-    for w0 in (0.2, 0.5, 0.8):
-        for r0 in (5.0, 20.0, 100.0):
-            start = (w0, max(med / r0, 0.5), max(allsizes.max(), med * r0))
-            params, ll = _em(clogged, censored, start)
-            if best is None or ll > best[1]:
-                best = (params, ll)
-    # EM is slow where the populations overlap: polish its answer on (logit w, log m1, log m2)
-    def nll(t):
-        t = np.clip(t, -700, 700)
-        return -loglik_two((1 / (1 + math.exp(-t[0])), math.exp(t[1]), math.exp(t[2])), clogged, censored)
-    (w, m1, m2), ll = best
-    w = min(max(w, 1e-9), 1 - 1e-9)
-    t0 = np.array([math.log(w / (1 - w)), math.log(m1), math.log(m2)])
-    res = optimize.minimize(nll, t0, method="Nelder-Mead", options=dict(xatol=1e-8, fatol=1e-10, maxiter=4000))
-    if res.fun < -ll:
-        t0 = res.x
-        w, m1, m2 = 1 / (1 + math.exp(-t0[0])), math.exp(t0[1]), math.exp(t0[2])
-        ll = -res.fun
-    if m1 > m2:
-        w, m1, m2 = 1 - w, m2, m1
-        t0 = np.array([-t0[0], t0[2], t0[1]])
-    out = dict(w=w, m1=m1, m2=m2, loglik=ll)
-    if not intervals:
+    def split(self, t):
+        """(w, the start-up law's t, m2); w = 0 and m2 = nan for a single law."""
+        if not self.mixture:
+            return 0.0, t, math.nan
+        return 1 / (1 + math.exp(-t[0])), t[1:-1], math.exp(t[-1])
+
+    def logs(self, t, s, censored):
+        """log P(S = s) (or log P(S >= s) for censored replicas) per value s."""
+        law_log = self.law.logsf if censored else self.law.logpmf
+        if not self.mixture:
+            return law_log(s, t)
+        w, tl, _ = self.split(t)
+        flow_log = cl.Geometric.logsf if censored else cl.Geometric.logpmf
+        return np.logaddexp(math.log1p(-w) + law_log(s, tl), math.log(w) + flow_log(s, t[-1:]))
+
+    def loglik(self, t, d):
+        t = np.asarray(t, dtype=float)
+        if not np.all(np.isfinite(t)) or np.any(np.abs(t) > 700):
+            return -math.inf
+        if self.mixture:
+            w, tl, m2 = self.split(t)
+            if not 0 < w < 1 or self.law.mean(tl) > m2:
+                return -math.inf
+        with np.errstate(all="ignore"):
+            ll = (np.dot(d.clogged_count, self.logs(t, d.clogged, False))
+                  + np.dot(d.censored_count, self.logs(t, d.censored, True)))
+        return float(ll) if np.isfinite(ll) else -math.inf
+
+    def quantity(self, t, name):
+        w, tl, m2 = self.split(t)
+        if name == "flow_share":
+            return w
+        if name == "flow_mean":
+            return m2
+        return self.law.median(tl) if name == "startup_median" else self.law.mean(tl)
+
+    def sample(self, rng, n, t, bound):
+        """n replicas, those with s >= bound censored there: (clogged sizes, censored exits)."""
+        w, tl, m2 = self.split(t)
+        s = self.law.sample(rng, n, tl)
+        if self.mixture:
+            flows = rng.random(n) < w
+            s = np.where(flows, rng.geometric(1 / (1 + m2), n) - 1, s)
+        return s[s < bound], np.full(int(np.sum(s >= bound)), int(bound), dtype=np.int64)
+
+    def starts(self, d):
+        sizes = d.sizes
+        if not self.mixture:
+            return self.law.starts(sizes)
+        out = []
+        for w0 in (0.1, 0.3, 0.6):
+            cut = np.quantile(sizes, 1 - w0)
+            low, high = sizes[sizes <= cut], sizes[sizes > cut]
+            if len(low) < 2 or len(high) < 1:
+                continue
+            m2 = max(float(np.mean(high)) * 1.5, float(np.mean(low)) * 2 + 1)
+            for tl in self.law.starts(low):
+                out.append(np.concatenate([[math.log(w0 / (1 - w0))], tl, [math.log(m2)]]))
         return out
-    # Wald intervals from the observed information on (logit w, log m1, log m2)
-    se = _hessian_se(nll, t0)
-    for name, value, k, kind in (("w", w, 0, "logit"), ("m1", m1, 1, "log"), ("m2", m2, 2, "log")):
-        if np.isfinite(se[k]):
-            out[name + "_lo"], out[name + "_hi"] = _wald(value, se[k], kind)
-        else:
-            out[name + "_lo"], out[name + "_hi"] = math.nan, math.nan
-    bound = float(np.max(allsizes)) if len(allsizes) else 1.0
-    if m2 > 1e3 * bound:  # no sustained flow clogged: the mean is unbounded above
-        out["m2"], out["m2_hi"] = math.inf, math.inf
-        out["m2_lo"] = _profile_lower_m2(clogged, censored, ll, w, m1, bound)
-    a, _ = _component_logs((w, min(m1, 1e300), min(m2, 1e300)), clogged, np.zeros(0, dtype=np.int64))
-    out["startup_responsibility"] = np.exp(a[:, 0] - np.logaddexp(a[:, 0], a[:, 1])) if len(a) else np.zeros(0)
+
+
+@dataclass
+class Fit:
+    model: Model
+    t: np.ndarray
+    loglik: float
+    n: int
+
+    @property
+    def aic(self):
+        return 2 * self.model.n_params - 2 * self.loglik
+
+    @property
+    def bic(self):
+        return self.model.n_params * math.log(max(self.n, 2)) - 2 * self.loglik
+
+    def value(self, name):
+        return self.model.quantity(self.t, name)
+
+
+def _minimize(f, t0, tight=True):
+    opts = dict(xatol=1e-6, fatol=1e-8, maxiter=4000) if tight else dict(xatol=1e-4, fatol=1e-6, maxiter=1500)
+    r = optimize.minimize(f, t0, method="Nelder-Mead", options=opts)
+    return r.x, r.fun
+
+
+def fit(model, d, starts=None):
+    """The maximum-likelihood fit from each start (the model's own by default); the best."""
+    def nll(t):
+        return -model.loglik(t, d)
+    best = None
+    for t0 in (starts if starts is not None else model.starts(d)):
+        if not np.isfinite(nll(t0)):
+            continue
+        t, f = _minimize(nll, np.asarray(t0, dtype=float), tight=False)
+        if best is None or f < best[1]:
+            best = (t, f)
+    if best is None:
+        return None
+    t, f = _minimize(nll, best[0])
+    t, f = _minimize(nll, t)  # a restart: Nelder-Mead stalls on the ridges of a mixture
+    return Fit(model, t, -f, d.n)
+
+
+def fit_all(d, families=cl.FAMILIES):
+    """Every single law and every mixture, each fitted: (singles, mixtures), lists of Fit."""
+    singles = [fit(Model(f, False), d) for f in families]
+    mixtures = [fit(Model(f, True), d) for f in families] if len(d.clogged) >= 4 else []
+    return [f for f in singles if f], [f for f in mixtures if f]
+
+
+def lr_bootstrap(single, mixture, d, n_boot, rng):
+    """The likelihood ratio of the mixture against the single law and its p under a parametric
+    bootstrap: configurations drawn from the fitted single law (censored at d.bound), both
+    models refitted to each. p = (1 + draws at or above the observed) / (1 + draws)."""
+    lr = max(2 * (mixture.loglik - single.loglik), 0.0)
+    if n_boot <= 0:
+        return lr, math.nan
+    above = 0
+    for _ in range(n_boot):
+        clogged, censored = single.model.sample(rng, d.n, single.t, d.bound)
+        db = data(clogged, censored, d.bound)
+        s = fit(single.model, db, [single.t])
+        m = fit(mixture.model, db, [mixture.t] + mixture.model.starts(db)[:1])
+        if s is None:
+            continue
+        lr_b = max(2 * ((m.loglik if m else -math.inf) - s.loglik), 0.0)
+        above += lr_b >= lr - 1e-9
+    return lr, (1 + above) / (1 + n_boot)
+
+
+def select(clogged, censored, bound=None, n_boot=99, rng=None, level=0.05):
+    """The model of a configuration: the best single law and the best mixture by AIC, and the
+    mixture if the likelihood-ratio test rejects the single law at `level`, p <= level (an exact
+    Monte Carlo test where level (n_boot + 1) is a whole number, e.g. 19 or 99 draws; n_boot = 0:
+    by AIC alone). A dict: data, singles, mixtures, single, mixture, lr, lr_p, chosen."""
+    d = data(clogged, censored, bound)
+    singles, mixtures = fit_all(d)
+    single = min(singles, key=lambda f: f.aic)
+    mixture = min(mixtures, key=lambda f: f.aic) if mixtures else None
+    out = dict(data=d, singles=singles, mixtures=mixtures, single=single, mixture=mixture,
+               lr=math.nan, lr_p=math.nan, chosen=single)
+    if mixture is None:
+        return out
+    rng = rng if rng is not None else np.random.default_rng(0)
+    out["lr"], out["lr_p"] = lr_bootstrap(single, mixture, d, n_boot, rng)
+    if (out["lr_p"] <= level) if n_boot > 0 else (mixture.aic < single.aic):
+        out["chosen"] = mixture
     return out
 
 
-def _profile_lower_m2(clogged, censored, ll_max, w, m1, bound):
-    """The 95 % lower bound of m2 (profile likelihood, 2 delta log L = 3.84) when its
-    estimate runs off to infinity (every sustained flow censored)."""
-    def profile(log_m2):
-        m2 = math.exp(log_m2)
+def profile(f, d, name, chi2=CHI2_95):
+    """The profile-likelihood interval of quantity `name` of the fit f: (low, high), where
+    low = 0 / high = inf mean the likelihood does not bound that side (a share's interval may
+    end at 0 or 1)."""
+    model, t_hat = f.model, f.t
+    value = f.value(name)
+    share = name == "flow_share"
+    if share:
+        fixed, u_hat, limits = 0, math.log(value / (1 - value)), (-14.0, 14.0)
+    else:  # a mean or a median; an estimate past 1e4 x the bound is the open end itself
+        fixed = model.n_params - 1 if name == "flow_mean" else model.location
+        limits = (math.log(1e-3), math.log(1e4 * max(d.bound, 1)))
+        u_hat = min(math.log(max(value, 1e-3)), limits[1])
+    free = [k for k in range(model.n_params) if k != fixed]
+    derived = name in ("startup_median", "startup_mean")
 
-        def nll(t):  # (logit w, logit m1 / m2): the start-up population stays the shorter
-            t = np.clip(t, -700, 700)
-            return -loglik_two((1 / (1 + math.exp(-t[0])), m2 / (1 + math.exp(-t[1])), m2), clogged, censored)
-        ratio = min(max(m1 / m2, 1e-12), 1 - 1e-12)
-        r = optimize.minimize(nll, [math.log(w / (1 - w)), math.log(ratio / (1 - ratio))], method="Nelder-Mead")
-        return -r.fun - (ll_max - 1.92)
-    lo, hi = math.log(max(m1, 1e-3)), math.log(1e3 * bound)
-    if profile(lo) > 0:
-        return math.exp(lo)
-    return math.exp(optimize.brentq(profile, lo, hi, xtol=1e-4))
+    def build(x, u, loc_guess):
+        t = np.empty(model.n_params)
+        t[free] = x
+        if not derived:
+            t[fixed] = u
+            return t
+        target = math.exp(u)
+
+        def gap(loc):
+            t[fixed] = loc
+            return model.quantity(t, name) - target
+        lo, hi, step = loc_guess - 0.25, loc_guess + 0.25, 0.25
+        while gap(lo) > 0 and step < 64:
+            lo -= step
+            step *= 2
+        while gap(hi) < 0 and step < 64:
+            hi += step
+            step *= 2
+        if gap(lo) > 0 or gap(hi) < 0:
+            return None
+        t[fixed] = optimize.brentq(gap, lo, hi, xtol=1e-7)
+        return t
+
+    state = dict(x=t_hat[free], loc=t_hat[fixed])
+    if not share and not derived:
+        t_hat = t_hat.copy()
+        t_hat[fixed] = min(t_hat[fixed], u_hat)
+
+    def profile_ll(u):
+        def nll(x):
+            t = build(x, u, state["loc"])
+            return math.inf if t is None else -model.loglik(t, d)
+        x, fval = _minimize(nll, state["x"], tight=False) if len(free) else (state["x"], nll(state["x"]))
+        if np.isfinite(fval):
+            state["x"] = x
+            t = build(x, u, state["loc"])
+            state["loc"] = t[fixed] if t is not None else state["loc"]
+        return -fval
+
+    ll_hat = f.loglik
+    ends = []
+    for direction in (-1, 1):
+        state.update(x=t_hat[free].copy(), loc=t_hat[fixed])
+        u_prev, step, end = u_hat, 0.1, None
+        while True:
+            u = min(max(u_prev + direction * step, limits[0]), limits[1])
+            dev = 2 * (ll_hat - profile_ll(u))
+            if dev > chi2:  # bisection: the inner fits' noise may break a bracketing root finder
+                inside, outside = u_prev, u
+                for _ in range(14):
+                    mid = (inside + outside) / 2
+                    if 2 * (ll_hat - profile_ll(mid)) > chi2:
+                        outside = mid
+                    else:
+                        inside = mid
+                end = (inside + outside) / 2
+                break
+            if u in limits:
+                break
+            u_prev, step = u, step * 1.6
+        if end is None:
+            ends.append((0.0 if direction < 0 else 1.0) if share else (0.0 if direction < 0 else math.inf))
+        else:
+            ends.append(1 / (1 + math.exp(-end)) if share else math.exp(end))
+    return ends[0], ends[1]
 
 
-def _hessian_se(f, x, h=1e-4):
-    """Standard errors from the inverse of a central-difference Hessian of f at x."""
-    n = len(x)
-    H = np.zeros((n, n))
-    f0 = f(x)
-    for i in range(n):
-        for j in range(i, n):
-            ei, ej = np.eye(n)[i] * h, np.eye(n)[j] * h
-            if i == j:
-                H[i, i] = (f(x + ei) - 2 * f0 + f(x - ei)) / h**2
-            else:
-                H[i, j] = H[j, i] = (f(x + ei + ej) - f(x + ei - ej) - f(x - ei + ej) + f(x - ei - ej)) / (4 * h**2)
-    try:
-        cov = np.linalg.inv(H)
-    except np.linalg.LinAlgError:
-        return np.full(n, math.nan)
-    d = np.diag(cov)
-    return np.where(d > 0, np.sqrt(np.abs(d)), math.nan)
+def gof(f, d, bins=8):
+    """Chi-square goodness of fit of the fit f: every replica counted as clogged at s (s below
+    the censoring bound, in `bins` bins of about equal model probability) or as reaching the
+    bound (its own bin). (chi2, degrees of freedom, p); p = nan with too few degrees of freedom."""
+    model, t, bound, n = f.model, f.t, d.bound, d.n
+    sizes_clogged = np.repeat(d.clogged, d.clogged_count.astype(np.int64))
+    reached = int(np.sum(sizes_clogged >= bound) + d.censored_count.sum())
+    below = sizes_clogged[sizes_clogged < bound]
 
-
-def compare(one, two, n):
-    """Likelihood ratio (its chi-square p with 2 degrees of freedom, approximate at the
-    boundary w = 1), BIC difference and the verdict ("one" or "two", by BIC)."""
-    if two is None:
-        return dict(lr=math.nan, lr_p=math.nan, delta_bic=math.nan, model="one")
-    lr = max(2 * (two["loglik"] - one["loglik"]), 0.0)
-    delta_bic = lr - 2 * math.log(max(n, 2))  # > 0: the two populations win
-    return dict(lr=lr, lr_p=float(stats.chi2.sf(lr, 2)), delta_bic=delta_bic,
-                model="two" if delta_bic > 0 else "one")
-
-
-def model_pmf(params, s):
-    """P(S = s) of the model: params (w, m1, m2), or (m,) for one population."""
-    s = np.asarray(s, dtype=float)
-    if len(params) == 1:
-        return np.exp(_log_geometric(s, params[0])[0])
-    w, m1, m2 = params
-    return w * np.exp(_log_geometric(s, m1)[0]) + (1 - w) * np.exp(_log_geometric(s, m2)[0])
-
-
-def model_survival(params, s):
-    """P(S >= s)."""
-    s = np.asarray(s, dtype=float)
-    if len(params) == 1:
-        return np.exp(_log_geometric(s, params[0])[1])
-    w, m1, m2 = params
-    return w * np.exp(_log_geometric(s, m1)[1]) + (1 - w) * np.exp(_log_geometric(s, m2)[1])
-
-
-def gof(params, clogged, censored, bound, bins=8, n_params=None):
-    """Chi-square goodness of fit: every replica counted as clogged at s (s < bound, in `bins`
-    bins of equal model probability) or as reaching the censoring bound (its own bin).
-    Returns (chi2, degrees of freedom, p); p = nan with too few degrees of freedom."""
-    clogged = np.asarray(clogged, dtype=np.int64)
-    censored = np.asarray(censored, dtype=np.int64)
-    n = len(clogged) + len(censored)
-    k = n_params if n_params is not None else len(params)
-    reached = int(np.sum(clogged >= bound) + len(censored))
-    below = clogged[clogged < bound]
-    cdf_at_bound = 1 - model_survival(params, bound)
-    # bin edges: model quantiles below the bound, each with about expected >= 5
+    def sf(s):
+        return float(np.exp(model.logs(t, np.array([float(s)]), True))[0])
+    cdf_at_bound = 1 - sf(bound)
     bins = int(max(2, min(bins, n * cdf_at_bound // 5)))
-    s_grid = np.arange(0, int(bound))
-    cdf = np.cumsum(model_pmf(params, s_grid))
+    grid = np.arange(0, int(bound))
+    cdf = np.cumsum(np.exp(model.logs(t, grid.astype(float), False)))
     edges = [0]
     for j in range(1, bins):
         e = int(np.searchsorted(cdf, cdf_at_bound * j / bins)) + 1
-        if e > edges[-1] and e < bound:
+        if edges[-1] < e < bound:
             edges.append(e)
     edges.append(int(bound))
-    observed, expected = [], []
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        observed.append(int(np.sum((below >= lo) & (below < hi))))
-        expected.append(n * (model_survival(params, lo) - model_survival(params, hi)))
-    observed.append(reached)
-    expected.append(n * model_survival(params, bound))
+    observed = [int(np.sum((below >= lo) & (below < hi))) for lo, hi in zip(edges[:-1], edges[1:])] + [reached]
+    expected = [n * (sf(lo) - sf(hi)) for lo, hi in zip(edges[:-1], edges[1:])] + [n * sf(bound)]
     observed, expected = np.array(observed, float), np.array(expected, float)
     keep = expected > 0
     chi2 = float(np.sum((observed[keep] - expected[keep]) ** 2 / expected[keep]))
-    dof = int(keep.sum()) - 1 - k
+    dof = int(keep.sum()) - 1 - model.n_params
     return chi2, dof, (float(stats.chi2.sf(chi2, dof)) if dof > 0 else math.nan)
-
-
-def sample(rng, n, params, bound):
-    """n replicas of the model, censored at `bound`: (clogged sizes, censored exits)."""
-    if len(params) == 1:
-        means = np.full(n, params[0])
-    else:
-        w, m1, m2 = params
-        means = np.where(rng.random(n) < w, m1, m2)
-    s = rng.geometric(1 / (1 + means)) - 1
-    return s[s < bound], np.full(int(np.sum(s >= bound)), int(bound), dtype=np.int64)
 
 
 def sizing(estimate, lo, hi, n, target):
     """Replicas needed for the interval's half width to be `target` of the estimate, from its
-    present half width (which shrinks as 1/sqrt(n))."""
-    if not (np.isfinite(lo) and np.isfinite(hi) and estimate > 0 and n > 0):
+    present half width (which shrinks as 1/sqrt(n)); nan where the interval is open."""
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo > 0 and estimate > 0 and n > 0):
         return math.nan
     half = (hi - lo) / 2 / estimate
     return int(math.ceil(n * (half / target) ** 2))
 
 
-def power_law(D, A, Dc, gamma):
-    return A * np.power(np.maximum(Dc - D, 1e-12), -gamma)
-
-
-def stretched_exponential(D, a, b):
-    """<s> = exp(a D^b): grows without a critical size."""
-    return np.exp(a * np.power(D, b))
-
-
-def fit_laws(D, value, error, start=None):
-    """Weighted least squares of the power law (diverging at Dc) and of exp(a D^b) (not
-    diverging) to value(D): per law its parameters, chi2 and AIC, and the Akaike weight of
-    the power law. `start` (an earlier result) starts each law there instead of on a grid."""
-    D, value, error = (np.asarray(v, dtype=float) for v in (D, value, error))
-    keep = np.isfinite(value)
-    D, value, error = D[keep], value[keep], error[keep]
-    out = {"points": int(keep.sum())}
-    if len(D) < 3:
-        return out
-    sigma = np.where(np.isfinite(error) & (error > 0), error, np.maximum(value, 1) * 0.1)
-    best = None
-    span = max(D.max() - D.min(), 0.5)
-    grid = [(value[0] * (dc0 - D[0]) ** g0, dc0, g0)
-            for dc0 in D.max() + span * np.array([0.05, 0.2, 0.5, 1.0, 2.0, 5.0]) for g0 in (0.5, 1.0, 2.0, 4.0, 7.0)]
-    if start and "power" in start:
-        grid = [(start["power"]["A"], max(start["power"]["Dc"], D.max() + 1e-6), start["power"]["gamma"])]
-    for a0, dc0, g0 in grid:
-        try:
-            p, _ = optimize.curve_fit(power_law, D, value, p0=(a0, dc0, g0), sigma=sigma, absolute_sigma=True,
-                                      maxfev=20000, bounds=([0, D.max() + 1e-9, 0.01], [np.inf, np.inf, 30]))
-        except (RuntimeError, ValueError):
-            continue
-        chi2 = float(np.sum(((power_law(D, *p) - value) / sigma) ** 2))
-        if best is None or chi2 < best[1]:
-            best = (p, chi2)
-    if best is not None:
-        out["power"] = dict(A=best[0][0], Dc=best[0][1], gamma=best[0][2], chi2=best[1], aic=best[1] + 6)
-    best = None
-    grid = [(math.log(max(value[0], 1.01)) / D[0] ** b0, b0) for b0 in (0.5, 1, 2, 3, 4)]
-    if start and "exp" in start:
-        grid = [(start["exp"]["a"], start["exp"]["b"])]
-    for a0, b0 in grid:
-        try:
-            p, _ = optimize.curve_fit(stretched_exponential, D, value, p0=(a0, b0), sigma=sigma,
-                                      absolute_sigma=True, maxfev=20000)
-        except (RuntimeError, ValueError, OverflowError):
-            continue
-        chi2 = float(np.sum(((stretched_exponential(D, *p) - value) / sigma) ** 2))
-        if best is None or chi2 < best[1]:
-            best = (p, chi2)
-    if best is not None:
-        out["exp"] = dict(a=best[0][0], b=best[0][1], chi2=best[1], aic=best[1] + 4)
-    if "power" in out and "exp" in out:
-        d = out["power"]["aic"] - out["exp"]["aic"]
-        out["power_weight"] = 1 / (1 + math.exp(min(d / 2, 700)))
-    return out
+def startup_responsibility(f, s):
+    """P(start-up clog | clogged at s) under the fit f (1 for a single law)."""
+    s = np.asarray(s, dtype=float)
+    if not f.model.mixture:
+        return np.ones(len(s))
+    w, tl, _ = f.model.split(f.t)
+    startup = math.log1p(-w) + f.model.law.logpmf(s, tl)
+    return np.exp(startup - f.model.logs(f.t, s, False))

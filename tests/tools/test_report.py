@@ -63,7 +63,7 @@ path = os.path.join(work, "synthetic.h5")
 synthetic_results.write(path, configs, rows, lambda c: f"D = {c[1] / d:g} d, theta = {c[2]:g}")
 
 out = os.path.join(work, "figures")
-subprocess.run([report, path, "--out", out, "--bootstrap", "200"], check=True)
+subprocess.run([report, path, "--out", out, "--bootstrap", "200", "--lr-draws", "19"], check=True)
 read = lambda name: list(csv.DictReader(open(os.path.join(out, name))))
 
 summary = read("summary.csv")
@@ -106,7 +106,7 @@ partial = os.path.join(work, "partial.h5")
 synthetic_results.write(partial, [(0, 3e-3, 0.0, 5000, 0.3, 5.0, d)], partial_rows, lambda c: "D = 3 d")
 for extra, clogged, aside in (([], 100, 49), (["--all-rows"], 149, 0)):
     fig_dir = os.path.join(work, "partial" + "".join(extra))
-    subprocess.run([report, partial, "--out", fig_dir, "--bootstrap", "0"] + extra, check=True)
+    subprocess.run([report, partial, "--out", fig_dir, "--bootstrap", "0", "--lr-draws", "0"] + extra, check=True)
     row = list(csv.DictReader(open(os.path.join(fig_dir, "summary.csv"))))[0]
     assert (int(row["clogged"]), int(row["set_aside"])) == (clogged, aside), (extra, row)
 print("a partial study: the 49 rows past the missing replica 100 set aside (all rows with --all-rows)")
