@@ -4,7 +4,9 @@ LIGGGHTS on identical packs"). For each pack k (pour.seed k of the scene): hoppe
 settles it (stages pour and settle, the pack at the opening kept as a snapshot); hopper opens
 it with each friction cap (`pour.mode: file`, the full clog window); LIGGGHTS opens it
 (tools/to_liggghts, `liggghts -in in.discharge`) and tools/dump_discharge applies hopper's clog
-rules to its dump. One CSV row per pack and code; tools/cross_code compares them.
+rules to its dump. One CSV row per pack and code, with the discharge's wall time (the same 1 s
+after the opening in both codes: hopper's `run` of the opened pack, LIGGGHTS's run of its
+deck); tools/cross_code compares them.
 
     liggghts_discharge.py SCENE.yaml WORKDIR FIRST_SEED COUNT [--hopper build/hopper]
 
@@ -17,13 +19,14 @@ import csv
 import os
 import subprocess
 import sys
+import time
 
 import h5py
 import yaml
 
 here = os.path.dirname(os.path.abspath(__file__))
 tools = os.path.join(here, "..", "..", "tools")
-FIELDS = ["pack", "code", "avalanche_size", "clog_time", "censored"]
+FIELDS = ["pack", "code", "avalanche_size", "clog_time", "censored", "wall_seconds"]
 
 
 def write_scene(path, scene):
@@ -32,11 +35,13 @@ def write_scene(path, scene):
 
 
 def hopper_row(hopper, scene_path, out):
+    t0 = time.monotonic()
     subprocess.run([hopper, "run", scene_path, "--out", out, "--overwrite", "--quiet", "--threads", "2",
                     "--no-final-snapshot"], check=True, capture_output=True)
     with h5py.File(out) as f:
         r = f["results"][0]
-        return dict(avalanche_size=int(r["avalanche_size"]), clog_time=float(r["clog_time"]), censored=int(r["censored"]))
+        return dict(avalanche_size=int(r["avalanche_size"]), clog_time=float(r["clog_time"]), censored=int(r["censored"]),
+                    wall_seconds=round(time.monotonic() - t0, 2))
 
 
 def main():
@@ -54,7 +59,13 @@ def main():
     rows_path = os.path.join(a.work, "rows.csv")
     done = set()
     if os.path.exists(rows_path):
-        done = {(int(r["pack"]), r["code"]) for r in csv.DictReader(open(rows_path))}
+        old = list(csv.DictReader(open(rows_path)))
+        done = {(int(r["pack"]), r["code"]) for r in old}
+        if old and "wall_seconds" not in old[0]:  # rows from before the timing column
+            with open(rows_path, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=FIELDS, restval="")
+                w.writeheader()
+                w.writerows(old)
     new_file = not os.path.exists(rows_path)
     with open(rows_path, "a", newline="") as f:
         w = csv.DictWriter(f, fieldnames=FIELDS)
@@ -89,13 +100,15 @@ def main():
                 lig = os.path.join(d, "liggghts")
                 subprocess.run([sys.executable, os.path.join(tools, "to_liggghts"), pack, lig], check=True,
                                capture_output=True)
+                t0 = time.monotonic()
                 subprocess.run([a.liggghts, "-in", "in.discharge"], cwd=lig, check=True, capture_output=True)
+                wall = round(time.monotonic() - t0, 2)
                 sys.path.insert(0, tools)
                 out = subprocess.run([sys.executable, os.path.join(tools, "dump_discharge"), lig, "--csv",
                                       os.path.join(lig, "row.csv")], check=True, capture_output=True, text=True)
                 r = next(csv.DictReader(open(os.path.join(lig, "row.csv"))))
                 w.writerow(dict(pack=seed, code="liggghts", avalanche_size=r["avalanche_size"],
-                                clog_time=r["clog_time"], censored=r["censored"]))
+                                clog_time=r["clog_time"], censored=r["censored"], wall_seconds=wall))
                 f.flush()
                 os.remove(os.path.join(lig, "dump.discharge"))  # large; its row is kept
             print(f"pack {seed} done", flush=True)
