@@ -1,7 +1,7 @@
-# The corrected baffle (docs/model.md §5.1) at D = 3 d, at the reference setting. Its first 32
-# replicas are those of flat_orifice_200.yaml's D = 3 d configuration under the earlier model
-# (the same scene and seed, so replica r here is replica r there, pour for pour):
-#   tools/invariance baffle_check_D3.h5 --reference-file flat_orifice_200.h5 --reference 0 --paired
+# The corrected baffle (docs/model.md §5.1) at D = 3 d, at the reference setting, against
+# flat_orifice_200.yaml's D = 3 d configuration under the earlier model. The same scene and
+# seed, but the changed baffle pours another pile: independent samples, compared as
+# distributions (tools/ladder, docs/results.md "The baffle correction").
 # All 256 check the early clog rule against the full window, replica by replica, and are the
 # reference rows of the softening study (softening_D3.yaml, the same seed).
 scene: ../flat_D3.yaml
