@@ -4,7 +4,9 @@ stays at the orifice moving at 1 mm/s (under clog_speed), grain 4 far above movi
 (outside the observed region): the clog comes 0.3 s after the last exit, s = 2 at 0.3 s. The
 same with grain 3 at 1 cm/s never clogs and is censored at the 1 s limit with 2 out. Rows of
 five packs: the spring cap equals LIGGGHTS on three and is one larger on two; the total cap has
-a flow where LIGGGHTS clogged.
+a flow where LIGGGHTS clogged. Rows of two packs poured by LIGGGHTS, in the format with the
+source and wall-time columns, are counted apart: one identical s, one differing by 3, and the
+median wall times.
 
     test_cross_code.py TOOLS_DIR WORKDIR
 """
@@ -49,11 +51,21 @@ with open(packs, "w") as f:
     for p, (lig, spring, total) in enumerate([(5, 5, 5), (8, 8, 9), (12, 12, 12), (7, 8, 7), (20, 21, 300)], 1):
         f.write(f"{p},liggghts,{lig},0.1,0\n{p},hopper-spring,{spring},0.1,0\n")
         f.write(f"{p},hopper-total,{total},0.1,{1 if total == 300 else 0}\n")
+lig_packs = os.path.join(work, "rows_liggghts_packs.csv")
+with open(lig_packs, "w") as f:
+    f.write("pack,source,code,avalanche_size,clog_time,censored,wall_seconds\n")
+    for p, (lig, spring, wl, wh) in enumerate([(6, 6, 100.0, 10.0), (9, 12, 140.0, 20.0)], 1):
+        f.write(f"{p},liggghts,liggghts,{lig},0.1,0,{wl}\n{p},liggghts,hopper-spring,{spring},0.1,0,{wh}\n")
 table = os.path.join(work, "table.csv")
-out = subprocess.run([os.path.join(tools, "cross_code"), packs, "--csv", table, "--plot", os.path.join(work, "ps.png")],
-                     check=True, capture_output=True, text=True).stdout
+out = subprocess.run([os.path.join(tools, "cross_code"), packs, lig_packs, "--csv", table,
+                      "--plot", os.path.join(work, "ps.png")], check=True, capture_output=True, text=True).stdout
 print(out)
-t = {r["variant"]: r for r in csv.DictReader(open(table))}
+t = {(r["source"], r["variant"]): r for r in csv.DictReader(open(table))}
+lp = t[("liggghts", "hopper-spring")]
+assert (int(lp["packs"]), int(lp["identical_s"]), float(lp["mean_difference"])) == (2, 1, 1.5), lp
+assert (float(lp["wall_hopper"]), float(lp["wall_liggghts"])) == (15.0, 120.0), lp
+assert ("liggghts", "hopper-total") not in t, "no total-cap rows for LIGGGHTS's packs"
+t = {v: r for (src, v), r in t.items() if src == "hopper"}
 s = t["hopper-spring"]
 assert (int(s["packs"]), int(s["both_clogged"]), int(s["identical_s"])) == (5, 5, 3), s
 assert abs(float(s["mean_difference"]) - 0.4) < 1e-12 and int(s["flows_hopper"]) == 0, s

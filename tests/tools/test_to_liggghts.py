@@ -4,6 +4,7 @@ opening, --stage-snapshots), written as a LIGGGHTS data file and read back by ho
 as printed (17 significant digits: exact), and hopper's loader finds in it the same initial
 contacts, as deep, as in the snapshot itself. The meshes close the funnel: the bottom's
 triangles span the orifice's radius to the cylinder's, the baffle's the orifice.
+tools/liggghts_pour writes a pour deck of the same scene with LIGGGHTS's prime seeds.
 
     test_to_liggghts.py TO_LIGGGHTS HOPPER SOURCE_DIR WORKDIR
 """
@@ -73,3 +74,23 @@ for must in ("read_data pack.data", "zcylinder", "meshes bottom baffle", "unfix 
     assert must in deck, must
 print(from_data[0])
 print("the pack round-trips exactly; hopper reads the same contacts from the data file as from its snapshot")
+
+# tools/liggghts_pour: a deck of the same scene, its seeds LIGGGHTS's primes, one set per pack
+pour = os.path.join(os.path.dirname(tool), "liggghts_pour")
+seeds = []
+for k in (1, 2):
+    lig = os.path.join(work, f"pour_{k}")
+    subprocess.run([pour, run, lig, "--seed", str(k)], check=True, capture_output=True)
+    deck = open(os.path.join(lig, "in.pour")).read()
+    with h5py.File(run) as f:
+        dt, count = float(f.attrs["time_step"]), int(f.attrs["particle_count"])
+    assert f"timestep {dt:.9g}" in deck and f"nparticles {count} " in deck, deck
+    assert "meshes bottom baffle" in deck and "dump pack all custom 1 pack.dump" in deck, deck
+    seed_fixes = r"(?:particletemplate/sphere|particledistribution/discrete|insert/rate/region seed) (\d+)"
+    found = [int(x) for x in re.findall(seed_fixes, deck)]
+    assert len(found) == 3 and all(n > 10000 and all(n % p for p in range(2, int(n**0.5) + 1)) for n in found), found
+    seeds.append(set(found))
+assert not seeds[0] & seeds[1], seeds
+r = subprocess.run([pour, run, os.path.join(work, "pour_0"), "--seed", "0"], capture_output=True, text=True)
+assert r.returncode != 0 and "a seed is 1 or more" in r.stderr, r.stderr
+print("liggghts_pour: the scene's time step and count, prime seeds > 10000, another set per pack")
