@@ -117,17 +117,14 @@ void read_pack_particles(YamlSection& pour, SceneDesc& s) {
     std::filesystem::path path = file;
     if (path.is_relative() && !s.path.empty()) path = std::filesystem::path(s.path).parent_path() / path;
     spec.path = path.string();
-    spec.format = pour.text("format", "");
-    if (!spec.format.empty() && spec.format != "csv" && spec.format != "lammps" && spec.format != "lammps-data" &&
-        spec.format != "hopper")
-        pour.fail("format", "'" + spec.format + "' is not a pack format: use csv, lammps, lammps-data or hopper");
+    if (pour.has("format"))  // else from the file's extension
+        spec.format = pour.choice<std::string>(
+            "format", "", {{"csv", "csv"}, {"lammps", "lammps"}, {"lammps-data", "lammps-data"}, {"hopper", "hopper"}},
+            "a pack format");
     if (spec.format.empty() && pack_format_of(spec.path).empty())
         pour.fail("file", "its extension names no format: give pour.format (csv, lammps, lammps-data or hopper)");
-    const std::string units = pour.text("units", "m");
-    if (units == "m") spec.length_unit = 1;
-    else if (units == "mm") spec.length_unit = 1e-3;
-    else if (units == "d") spec.length_unit = s.diameter;
-    else pour.fail("units", "'" + units + "' is not a unit of the file's lengths and speeds: use m, mm or d");
+    spec.length_unit = pour.choice<Real>("units", "m", {{"m", 1}, {"mm", 1e-3}, {"d", s.diameter}},
+                                         "a unit of the file's lengths and speeds");
     spec.offset = pour.vector3("offset", {});
     spec.step = pour.integer("step", -1);
     std::vector<PackParticle> pack;
@@ -187,11 +184,10 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     walls.reject_unknown_keys();
     YamlSection contact = top.section("contact");
     s.clamp_tensile = contact.boolean("clamp_tensile", false);
-    const std::string cap = contact.text("friction_cap", "total");
-    if (cap != "total" && cap != "spring")
-        contact.fail("friction_cap", "'" + cap + "' is not a friction cap: use total (docs/model.md "
-                                     "§4: the total force) or spring (the spring alone)");
-    s.cap_spring_only = cap == "spring";
+    s.cap_spring_only = contact.choice<bool>("friction_cap", "total",
+                                             {{"total", false, "docs/model.md §4: the total force"},
+                                              {"spring", true, "the spring alone"}},
+                                             "a friction cap");
     contact.reject_unknown_keys();
 
     YamlSection funnel = top.section("funnel");
@@ -200,11 +196,9 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     s.orifice_diameter = funnel.length("orifice_diameter", 3 * s.diameter);
     s.cone_angle_deg = funnel.number("cone_angle", 0);
     s.cylinder_wall_speed = funnel.number("cylinder_wall_speed", 0);
-    const std::string floor = funnel.text("floor", "smooth");
-    if (floor != "smooth" && floor != "rough")
-        funnel.fail("floor", "'" + floor + "' is not a floor: use smooth (the plane) or rough (a "
-                             "layer of glued spheres on it)");
-    s.rough_floor = floor == "rough";
+    s.rough_floor = funnel.choice<bool>("floor", "smooth",
+                                        {{"smooth", false, "the plane"}, {"rough", true, "a layer of glued spheres on it"}},
+                                        "a floor");
     funnel.reject_unknown_keys();
     require(s.funnel_diameter > 0, funnel, "diameter", "must be positive");
     require(s.orifice_diameter > 0, funnel, "orifice_diameter", "must be positive");
@@ -284,10 +278,12 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
 
     YamlSection pour = top.section("pour");
     const std::string mode = pour.text("mode", "layers");
-    if (mode == "layers") s.pour_mode = PourMode::Layers;
-    else if (mode == "lattice") s.pour_mode = PourMode::Lattice;
-    else if (mode == "given" || mode == "file") s.pour_mode = PourMode::Given;
-    else pour.fail("mode", "'" + mode + "' is not a pour mode: use layers, lattice, given or file");
+    s.pour_mode = pour.choice<PourMode>("mode", "layers",
+                                        {{"layers", PourMode::Layers},
+                                         {"lattice", PourMode::Lattice},
+                                         {"given", PourMode::Given},
+                                         {"file", PourMode::Given}},
+                                        "a pour mode");
     s.pour_height = pour.length("height", 40 * s.diameter);
     s.pour_speed = pour.number("speed", s.pour_speed);
     s.pour_speed_spread = pour.number("speed_spread", s.pour_speed_spread);
@@ -343,10 +339,8 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
             "must be longer than the clog window");
 
     YamlSection decomp = top.section("decomposition");
-    const std::string method = decomp.text("method", "slabs");
-    if (method == "graph") s.decomposition_graph = true;
-    else if (method != "slabs")
-        decomp.fail("method", "'" + method + "' is not a decomposition: use slabs or graph");
+    s.decomposition_graph = decomp.choice<bool>("method", "slabs", {{"slabs", false}, {"graph", true}},
+                                                "a decomposition");
     s.rebalance_every = decomp.integer("rebalance_every", s.rebalance_every);
     require(s.rebalance_every >= 0, decomp, "rebalance_every", "must be >= 0 (0: never)");
     decomp.reject_unknown_keys();

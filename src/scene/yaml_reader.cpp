@@ -19,6 +19,16 @@ bool parse_real(const std::string& s, Real& out) {
 }
 }  // namespace
 
+std::string choice_names(const std::vector<std::pair<std::string, std::string>>& names_and_notes) {
+    std::string out;
+    for (std::size_t k = 0; k < names_and_notes.size(); ++k) {
+        if (k) out += k + 1 == names_and_notes.size() ? " or " : ", ";
+        out += names_and_notes[k].first;
+        if (!names_and_notes[k].second.empty()) out += " (" + names_and_notes[k].second + ")";
+    }
+    return out;
+}
+
 Real parse_length(const std::string& text, Real diameter) {
     std::string s = text;
     auto strip = [](std::string& t) {

@@ -2,6 +2,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <string>
@@ -19,6 +20,18 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& file, cons
 /// left over is reported as unknown (with the list of keys that section accepts). Every
 /// error names file:line. Lengths are a number in metres or a string "<x> d" (particle
 /// diameters), "<x> mm" or "<x> m".
+/// One allowed value of a choice key (YamlSection::choice): its name in the file, what it sets,
+/// and a note said in parentheses after the name when another name is refused.
+template <class T>
+struct Choice {
+    const char* name;
+    T value;
+    const char* note = nullptr;
+};
+
+/// "a, b or c", each name with its note in parentheses.
+std::string choice_names(const std::vector<std::pair<std::string, std::string>>& names_and_notes);
+
 class YamlSection {
 public:
     YamlSection(YAML::Node node, std::string file, std::string name, Real diameter);
@@ -37,6 +50,20 @@ public:
     Vec3 vector3(const std::string& key, Vec3 fallback);
     YAML::Node raw(const std::string& key);
     YamlSection section(const std::string& key);
+
+    /// The value of a key that names one of `choices` (`fallback`: the name taken when the key
+    /// is absent); any other name fails with "'x' is not <what>: use a, b or c".
+    template <class T>
+    T choice(const std::string& key, const std::string& fallback, std::initializer_list<Choice<T>> choices,
+             const std::string& what) {
+        const std::string name = text(key, fallback);
+        std::vector<std::pair<std::string, std::string>> allowed;
+        for (const Choice<T>& c : choices) {
+            if (name == c.name) return c.value;
+            allowed.emplace_back(c.name, c.note ? c.note : "");
+        }
+        fail(key, "'" + name + "' is not " + what + ": use " + choice_names(allowed));
+    }
 
     /// Fails on keys that no getter asked for.
     void reject_unknown_keys() const;

@@ -83,6 +83,16 @@ TEST(Scene, DecompositionMethodIsSlabsOrGraph) {
     EXPECT_EQ(s.rebalance_every, 0);
 }
 
+TEST(Scene, AChoiceKeyNamesItsChoicesWhenRefused) {
+    // every choice key reads through YamlSection::choice: the refused name, then all the names
+    expect_error(replace(kBase, "  height: 25 d\n", "  height: 25 d\n  mode: rain\n"), 9,
+                 "pour.mode: 'rain' is not a pour mode: use layers, lattice, given or file");
+    expect_error(kBase + "contact:\n  friction_cap: elastic\n", 10,
+                 "use total (docs/model.md §4: the total force) or spring (the spring alone)");
+    EXPECT_EQ(parse_scene(replace(kBase, "  height: 25 d\n", "  height: 25 d\n  mode: lattice\n"), "<t>").pour_mode,
+              PourMode::Lattice);
+}
+
 TEST(Scene, FrictionCapIsTotalOrSpring) {
     expect_error(kBase + "contact:\n  friction_cap: elastic\n", 10, "'elastic' is not a friction cap");
     EXPECT_FALSE(parse_scene(kBase, "<t>").cap_spring_only) << "the total cap (docs/model.md §4, total cap) by default";
