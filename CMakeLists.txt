@@ -110,6 +110,7 @@ set(HOPPER_CORE_SOURCES
   src/study/study.cpp
   src/study/wall_time_budget.cpp
   src/study/study_cost.cpp
+  src/study/study_plan.cpp
   src/io/study_file.cpp
   src/io/study_merge.cpp
   src/sim/pour.cpp

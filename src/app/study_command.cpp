@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <tuple>
 
 #include "app/commands.hpp"
 #include "backends/backend_factory.hpp"
@@ -18,10 +17,10 @@
 #include "io/results_file.hpp"
 #include "io/study_file.hpp"
 #include "model/precision_check.hpp"
-#include "sim/pool_key.hpp"
 #include "study/avalanche_mean.hpp"
 #include "study/study.hpp"
 #include "study/study_cost.hpp"
+#include "study/study_plan.hpp"
 #include "study/wall_time_budget.hpp"
 
 namespace hopper {
@@ -155,57 +154,11 @@ int study_command(const StudyOptions& o) {
     if (writer && !file.rows().empty())
         fmt::print(stderr, "resuming {}: {} replicas already done\n", out, file.rows().size());
 
-    // Configurations that share their settled packs (two or more with one pack key).
-    std::map<std::string, std::vector<const StudyConfiguration*>> by_pack;
-    for (const StudyConfiguration& c : st.configurations)
-        if (!c.pack_key.empty()) by_pack[c.pack_key].push_back(&c);
-    std::map<int, std::pair<const SceneDesc*, int>> pack_of;  // configuration -> (scene, group)
-    int pack_groups = 0;
-    for (const auto& [key, members] : by_pack) {
-        if (members.size() < 2) continue;
-        for (const StudyConfiguration* c : members) pack_of[c->index] = {&members.front()->pack_scene, pack_groups};
-        ++pack_groups;
-    }
-    if (writer && pack_groups > 0 && !o.quiet)
+    const StudyPlan plan = plan_study(st, o.shard, o.shards, comm.rank(), comm.size(),
+                                      [&](int configuration, int64_t r) { return file.done(configuration, r); });
+    if (writer && plan.pack_groups > 0 && !o.quiet)
         fmt::print(stderr, "shared packs: {} configurations open the same settled pack per replica "
-                   "(flat bottom, only the orifice or the discharge differs)\n", pack_of.size());
-
-    // The replicas not done yet. Replica-major order (replica 0 of every configuration, then
-    // replica 1, ...) keeps a partial study balanced over its configurations; each replica
-    // belongs to rank (its index in that order) mod ranks, whatever is done already, so a
-    // resumed rank gets back the replicas it had in flight. With shared packs the replica
-    // index alone deals them, so that a pack's configurations are on one rank.
-    std::map<std::string, std::vector<ReplicaJob>> groups;  // by replica pool
-    std::vector<std::string> group_order;
-    std::map<const SceneDesc*, int> config_of;
-    int64_t index = 0;
-    for (const StudyConfiguration& c : st.configurations) config_of[&c.scene] = c.index;
-    // a replica pool per set of configurations with equal SharedParams, named by its first
-    // configuration (stable whatever is done already: the in-flight image is found by it)
-    std::map<int, std::string> pool_of;
-    for (const StudyConfiguration& c : st.configurations) {
-        const SharedParams shared = shared_params(c.scene);
-        for (const StudyConfiguration& first : st.configurations)
-            if (shared_params(first.scene) == shared) {
-                pool_of[c.index] = fmt::format("configuration {}", first.index);
-                break;
-            }
-    }
-    for (int64_t r = 0; r < st.replicas; ++r) {
-        if (r % o.shards != o.shard) continue;  // another shard's replica
-        for (const StudyConfiguration& c : st.configurations) {
-            const int64_t dealt = pack_groups > 0 ? r / o.shards : index;
-            ++index;
-            if (dealt % comm.size() != comm.rank()) continue;
-            if (file.done(c.index, r)) continue;
-            const std::string& key = pool_of.at(c.index);
-            if (!groups.count(key)) group_order.push_back(key);
-            ReplicaJob job{&c.scene, static_cast<uint32_t>(r), c.index};
-            if (const auto it = pack_of.find(c.index); it != pack_of.end())
-                std::tie(job.pack_scene, job.pack_group) = it->second;
-            groups[key].push_back(job);
-        }
-    }
+                   "(flat bottom, only the orifice or the discharge differs)\n", plan.sharing_configurations);
 
     // replicas in flight saved by a suspended run of this study on this rank
     const std::string inflight = fmt::format("{}.rank{}.inflight.h5", out, comm.rank());
@@ -217,7 +170,7 @@ int study_command(const StudyOptions& o) {
     std::string saved_key;
     if (std::filesystem::exists(inflight)) {
         std::string why;
-        for (const std::string& key : group_order) {
+        for (const std::string& key : plan.pool_order) {
             if ((saved = read_pool_image(inflight, fingerprint(key), why))) {
                 saved_key = key;
                 break;
@@ -248,8 +201,8 @@ int study_command(const StudyOptions& o) {
 
     auto last_report = Clock::now();
     bool suspended = false;
-    for (const std::string& key : group_order) {
-        const std::vector<ReplicaJob>& jobs = groups[key];
+    for (const std::string& key : plan.pool_order) {
+        const std::vector<ReplicaJob>& jobs = plan.pools.at(key);
         const PoolImage* resume = saved && key == saved_key ? &*saved : nullptr;
         const int64_t wanted = o.pool_size > 0 ? o.pool_size : 1024;
         const int slots = kind == BackendKind::Cpu ? 1
@@ -265,7 +218,7 @@ int study_command(const StudyOptions& o) {
         };
         const bool finished = pool->run(jobs, [&](const ReplicaJob& job, const ReplicaResult& result) {
             ReplicaResult r = result;
-            r.configuration = config_of.at(job.scene);
+            r.configuration = job.configuration;
             file.append(r);
             budget.finished(r);
             const std::chrono::duration<double> since = Clock::now() - last_report;
