@@ -80,138 +80,175 @@ HOPPER_FORCE_INLINE void add_walls(const ForceParams& fp, const FunnelGeometry& 
         add<kF, typename FS::StateReal>(out, wall_term<FS>(fp, g, baffle_closed, view, i, wall, s));
 }
 
-/// Contact, wall and gravity forces on every moving particle (a glued one needs none), and with
-/// kKick the second half kick. With friction each pair is computed once (a half list,
-/// ContactRows::mirror) and its history written to the rows that use it; each particle's sum
-/// takes gravity, its entries in partner order and its walls: the same contributions in the
-/// same order as particle_forces, so the same bits (docs/architecture.md "Deterministic"). In
-/// double each thread sums its block of rows as the pairs go by, kLanes touching pairs at a
-/// time (pair_lanes.hpp), writing only its block's sums and history copies; in the other modes
-/// each pair goes into its slot (ContactRows::pair_slot) and each particle sums its row from
-/// the slots. Without friction (or rows without a half list) every row computes its own
-/// entries. No atomics. With `owned`, only particles with owned[i] != 0 (not ghosts) get forces.
+/// The particles that get forces here: moving ones (a glued one needs none), and with `owned`
+/// only those with owned[i] != 0 (not ghosts).
+struct ForceTakers {
+    const uint8_t* active;
+    const uint8_t* owned;
+    bool operator()(int64_t i) const { return active[i] == kMovingParticle && (!owned || owned[i]); }
+};
+
+/// What the three force loops below share: the scene's parameters, the particles as a view
+/// (every CPU store is in id order, so the view needs no ids, body a of a pair is its lower
+/// index, and a row sorted by partner lists the partners of lower index first, then its own
+/// pairs), and who gets forces.
+struct ForceLoop {
+    const SimParams& prm;
+    ForceParams fp;
+    ParticleView view;
+    bool baffle_closed;
+    ForceTakers gets_forces;
+};
+
+/// Every row computes its own entries (without friction a pair costs less than the traffic of
+/// sharing it, and rows without a half list have no pairs to share); the kicks after every
+/// row's sum, since each row reads its partners' velocities and spins.
+template <class FS, bool kKick>
+void forces_by_rows(const ForceLoop& L, ParticleStore& p, ContactRows& rows) {
+    constexpr bool kF = FS::kFriction;
+    using S = typename FS::StateReal;
+    const int64_t n = static_cast<int64_t>(p.size());
+    const int32_t* partner = rows.partner.data();
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < n; ++i) {
+        if (!L.gets_forces(i)) continue;
+        const RowView row{partner, kF ? rows.history.data() : nullptr, rows.row_start[i], 1,
+                          static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
+        ForceTorque out = weight<FS>(L.fp, L.view, i);
+        for (int32_t e = 0; e < row.count; ++e) add<kF, S>(out, row_contribution<FS>(L.fp, L.view, i, row, e));
+        add_walls<FS>(L.fp, L.prm.funnel, L.baffle_closed, L.view, p, i, out);
+        store_forces<FS, false>(L.prm, p, i, out);
+    }
+    if constexpr (kKick) {
+#pragma omp parallel for schedule(static)
+        for (int64_t i = 0; i < n; ++i)
+            if (L.gets_forces(i)) kick_second_half<FS>(L.prm, p, i);
+    }
+}
+
+/// With friction in double: each pair once (the half list, ContactRows::mirror), each thread
+/// summing its own block of rows as the pairs go by, kLanes touching pairs at a time
+/// (pair_lanes.hpp), from gravity on, writing only its block's sums and history copies.
+template <class FS, bool kKick>
+void forces_in_lanes(const ForceLoop& L, ParticleStore& p, ContactRows& rows, PairScratch& scratch) {
+    const int64_t n = static_cast<int64_t>(p.size());
+    const int32_t* partner = rows.partner.data();
+    const int64_t* row_start = rows.row_start.data();
+    scratch.gets.resize(n);
+    uint8_t* gets = scratch.gets.data();
+    int64_t getting = 0;
+#pragma omp parallel for schedule(static) reduction(+ : getting)
+    for (int64_t i = 0; i < n; ++i) {
+        getting += gets[i] = L.gets_forces(i);
+        if (!gets[i]) continue;
+        p.force[i] = weight<FS>(L.fp, L.view, i).force;
+        p.torque[i] = Vec3{};
+    }
+    scratch.pending.resize(omp_get_max_threads());
+#pragma omp parallel
+    {
+        const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
+        const PairTargets to{rows.history.data(), rows.mirror.data(), gets,           getting == n, p.force.data(),
+                             p.torque.data(),     n * t / threads,    n * (t + 1) / threads};
+        // a particle with a pair in another block is kicked after every block's loop: that
+        // block's thread reads its velocity and spin
+        const auto between_blocks = [&](int64_t i) {
+            return threads > 1 && row_start[i] < row_start[i + 1] &&
+                   (partner[row_start[i]] < to.begin || partner[row_start[i + 1] - 1] >= to.end);
+        };
+        const auto finish = [&](int64_t i) {
+            if (!gets[i]) return;
+            ForceTorque out{p.force[i], p.torque[i]};
+            add_walls<FS>(L.fp, L.prm.funnel, L.baffle_closed, L.view, p, i, out);
+            if (kKick && !between_blocks(i)) store_forces<FS, kKick>(L.prm, p, i, out);
+            else store_forces<FS, false>(L.prm, p, i, out);
+        };
+        if (to.all_get) sum_block_in_lanes<true>(L.fp, L.view, rows, to, scratch.pending[t], finish);
+        else sum_block_in_lanes<false>(L.fp, L.view, rows, to, scratch.pending[t], finish);
+        if (kKick && threads > 1) {
+#pragma omp barrier
+            for (int64_t i = to.begin; i < to.end; ++i)
+                if (gets[i] && between_blocks(i)) kick_second_half<FS>(L.prm, p, i);
+        }
+    }
+}
+
+/// With friction in the other precision modes: each pair once into its slot
+/// (ContactRows::pair_slot), then each particle sums its row from the slots in partner order.
+template <class FS, bool kKick>
+void forces_by_pair_slots(const ForceLoop& L, ParticleStore& p, ContactRows& rows, PairScratch& scratch) {
+    constexpr bool kF = FS::kFriction;
+    using S = typename FS::StateReal;
+    const int64_t n = static_cast<int64_t>(p.size());
+    const int32_t* partner = rows.partner.data();
+    const int64_t* row_start = rows.row_start.data();
+    const int64_t* mirror = rows.mirror.data();
+    Vec3* history = rows.history.data();
+    scratch.pairs.resize(rows.pairs);
+    PairShare* pairs = scratch.pairs.data();
+    const int64_t* first_pair = rows.first_pair.data();
+    const int32_t* slot = rows.pair_slot.data();
+    // a torque is its factors' product in the force scalar, as touching_pair's
+    const auto torque = [](Real arm, const Vec3& n_cross_ft) {
+        using F = typename FS::ForceReal;
+        return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
+    };
+    // every pair a row here uses into its slot; a's own pairs are its last entries
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < n; ++i) {
+        const bool a_gets = L.gets_forces(i);
+        for (int64_t k = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]); k < row_start[i + 1]; ++k) {
+            const int64_t j = partner[k];
+            const bool b_gets = L.gets_forces(j);
+            if (a_gets || b_gets)
+                pair_into_slot<FS>(L.fp, L.view, i, j, a_gets, b_gets, &history[k], &history[mirror[k]], pairs[slot[k]]);
+        }
+    }
+    // then each particle's sum in partner order: the pairs it is body b of (the opposite
+    // force, b's torque; x - y and x + (-y) round alike), then its own
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < n; ++i) {
+        if (!L.gets_forces(i)) continue;
+        ForceTorque out = weight<FS>(L.fp, L.view, i);
+        const int64_t first = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]);
+        for (int64_t k = row_start[i]; k < first; ++k) {
+            const PairShare& c = pairs[slot[k]];
+            accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
+        }
+        for (int64_t k = first; k < row_start[i + 1]; ++k) {
+            const PairShare& c = pairs[slot[k]];
+            accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
+        }
+        add_walls<FS>(L.fp, L.prm.funnel, L.baffle_closed, L.view, p, i, out);
+        store_forces<FS, kKick>(L.prm, p, i, out);
+    }
+}
+
+/// Contact, wall and gravity forces on every particle that gets them (ForceTakers), and with
+/// kKick the second half kick, by one of the three loops above, chosen once: with friction
+/// and a half list each pair is computed once and its history written to the rows that use
+/// it (in lanes in double, through pair slots in the other modes), else every row computes
+/// its own. Each particle's sum takes gravity, its entries in partner order and its walls:
+/// the same contributions in the same order as particle_forces, so the same bits
+/// (docs/architecture.md "Deterministic"). No atomics.
 template <class FS, bool kKick>
 void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows, PairScratch& scratch,
             const uint8_t* owned) {
     constexpr bool kF = FS::kFriction;
-    using S = typename FS::StateReal;
-    const int64_t n = static_cast<int64_t>(p.size());
-    // every CPU store is in id order (ParticleStore, LocalState), so index order is id order:
-    // the view needs no ids, body a of a pair is its lower index, and a row sorted by partner
-    // lists the partners of lower index (i is b) first, then its own pairs (i is a)
-    const ParticleView view{p.position.data(), p.velocity.data(), kF ? p.omega.data() : nullptr,
-                            p.radius.data(), p.mass.data(), p.active.data(), nullptr};
-    const ForceParams fp = force_params(prm);
-    // without friction a pair costs less than the traffic of sharing it: each row computes its own
+    const ForceLoop loop{prm,
+                         force_params(prm),
+                         ParticleView{p.position.data(), p.velocity.data(), kF ? p.omega.data() : nullptr,
+                                      p.radius.data(), p.mass.data(), p.active.data(), nullptr},
+                         baffle_closed,
+                         ForceTakers{p.active.data(), owned}};
     const bool halved = kF && rows.pair_slot.size() == rows.partner.size();
-    const int32_t* partner = rows.partner.data();
-    const auto gets_forces = [&](int64_t i) {
-        return p.active[i] == kMovingParticle && (!owned || owned[i]);
-    };
-    if (!halved) {
-#pragma omp parallel for schedule(static)
-        for (int64_t i = 0; i < n; ++i) {
-            if (!gets_forces(i)) continue;
-            const RowView row{partner, kF ? rows.history.data() : nullptr, rows.row_start[i], 1,
-                              static_cast<int32_t>(rows.row_start[i + 1] - rows.row_start[i])};
-            ForceTorque out = weight<FS>(fp, view, i);
-            for (int32_t e = 0; e < row.count; ++e) add<kF, S>(out, row_contribution<FS>(fp, view, i, row, e));
-            add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
-            store_forces<FS, false>(prm, p, i, out);
-        }
-        // the kicks after every row's sum: each row reads its partners' velocities and spins
-        if constexpr (kKick) {
-#pragma omp parallel for schedule(static)
-            for (int64_t i = 0; i < n; ++i)
-                if (gets_forces(i)) kick_second_half<FS>(prm, p, i);
-        }
-        return;
-    }
+    if (!halved) return forces_by_rows<FS, kKick>(loop, p, rows);
     if constexpr (kF) {
-        const int64_t* row_start = rows.row_start.data();
-        const int64_t* mirror = rows.mirror.data();
-        Vec3* history = rows.history.data();
-        constexpr bool kInLanes = std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>;
-        if constexpr (kInLanes) {
-            // each thread sums its own block of rows as the pairs go by (pair_lanes.hpp), from
-            // gravity on
-            scratch.gets.resize(n);
-            uint8_t* gets = scratch.gets.data();
-            int64_t getting = 0;
-#pragma omp parallel for schedule(static) reduction(+ : getting)
-            for (int64_t i = 0; i < n; ++i) {
-                getting += gets[i] = gets_forces(i);
-                if (!gets[i]) continue;
-                p.force[i] = weight<FS>(fp, view, i).force;
-                p.torque[i] = Vec3{};
-            }
-            scratch.pending.resize(omp_get_max_threads());
-#pragma omp parallel
-            {
-                const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
-                const PairTargets to{history, mirror,         gets,           getting == n, p.force.data(),
-                                     p.torque.data(), n * t / threads, n * (t + 1) / threads};
-                // a particle with a pair in another block is kicked after every block's loop:
-                // that block's thread reads its velocity and spin
-                const auto between_blocks = [&](int64_t i) {
-                    return threads > 1 && row_start[i] < row_start[i + 1] &&
-                           (partner[row_start[i]] < to.begin || partner[row_start[i + 1] - 1] >= to.end);
-                };
-                const auto finish = [&](int64_t i) {
-                    if (!gets[i]) return;
-                    ForceTorque out{p.force[i], p.torque[i]};
-                    add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
-                    if (kKick && !between_blocks(i)) store_forces<FS, kKick>(prm, p, i, out);
-                    else store_forces<FS, false>(prm, p, i, out);
-                };
-                if (to.all_get) sum_block_in_lanes<true>(fp, view, rows, to, scratch.pending[t], finish);
-                else sum_block_in_lanes<false>(fp, view, rows, to, scratch.pending[t], finish);
-                if (kKick && threads > 1) {
-#pragma omp barrier
-                    for (int64_t i = to.begin; i < to.end; ++i)
-                        if (gets[i] && between_blocks(i)) kick_second_half<FS>(prm, p, i);
-                }
-            }
-            return;
-        }
-        scratch.pairs.resize(rows.pairs);
-        PairShare* pairs = scratch.pairs.data();
-        const int64_t* first_pair = rows.first_pair.data();
-        const int32_t* slot = rows.pair_slot.data();
-        // a torque is its factors' product in the force scalar, as touching_pair's
-        const auto torque = [](Real arm, const Vec3& n_cross_ft) {
-            using F = typename FS::ForceReal;
-            return vec_cast<Real>(F(arm) * vec_cast<F>(n_cross_ft));
-        };
-        // every pair a row here uses into its slot; a's own pairs are its last entries
-#pragma omp parallel for schedule(static)
-        for (int64_t i = 0; i < n; ++i) {
-            const bool a_gets = gets_forces(i);
-            for (int64_t k = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]); k < row_start[i + 1]; ++k) {
-                const int64_t j = partner[k];
-                const bool b_gets = gets_forces(j);
-                if (a_gets || b_gets)
-                    pair_into_slot<FS>(fp, view, i, j, a_gets, b_gets, &history[k], &history[mirror[k]], pairs[slot[k]]);
-            }
-        }
-        // then each particle's sum in partner order: the pairs it is body b of (the opposite
-        // force, b's torque; x - y and x + (-y) round alike), then its own
-#pragma omp parallel for schedule(static)
-        for (int64_t i = 0; i < n; ++i) {
-            if (!gets_forces(i)) continue;
-            ForceTorque out = weight<FS>(fp, view, i);
-            const int64_t first = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]);
-            for (int64_t k = row_start[i]; k < first; ++k) {
-                const PairShare& c = pairs[slot[k]];
-                accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
-            }
-            for (int64_t k = first; k < row_start[i + 1]; ++k) {
-                const PairShare& c = pairs[slot[k]];
-                accumulate<kF, S>(out, c.force_on_a, torque(c.arm_a, c.n_cross_ft));
-            }
-            add_walls<FS>(fp, prm.funnel, baffle_closed, view, p, i, out);
-            store_forces<FS, kKick>(prm, p, i, out);
-        }
+        using S = typename FS::StateReal;
+        if constexpr (std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>)
+            forces_in_lanes<FS, kKick>(loop, p, rows, scratch);
+        else
+            forces_by_pair_slots<FS, kKick>(loop, p, rows, scratch);
     }
 }
 
