@@ -60,6 +60,16 @@ def reference_run(a, base):
     return ref
 
 
+def hopper_pack(a, base, seed, d, pack):
+    """Pack k poured and settled by hopper (pour.seed k), the pack at the opening a snapshot."""
+    scene = yaml.safe_load(yaml.safe_dump(base))
+    scene.setdefault("pour", {})["seed"] = seed
+    scene["stages"] = ["pour", "settle"]
+    write_scene(os.path.join(d, "pack.yaml"), scene)
+    subprocess.run([a.hopper, "run", os.path.join(d, "pack.yaml"), "--out", pack, "--overwrite", "--quiet",
+                    "--threads", "2", "--stage-snapshots"], check=True, capture_output=True)
+
+
 def liggghts_pack(a, base, ref, seed, d, pack):
     """Pack k poured and settled by LIGGGHTS, then read into hopper (`pour.mode: file`, the pour
     stage alone) so that both codes open it from the same results file."""
@@ -112,12 +122,7 @@ def main():
             os.makedirs(d, exist_ok=True)
             pack = os.path.join(d, "pack.h5")
             if not os.path.exists(pack) and a.pack_source == "hopper":
-                scene = yaml.safe_load(yaml.safe_dump(base))
-                scene.setdefault("pour", {})["seed"] = seed
-                scene["stages"] = ["pour", "settle"]
-                write_scene(os.path.join(d, "pack.yaml"), scene)
-                subprocess.run([a.hopper, "run", os.path.join(d, "pack.yaml"), "--out", pack, "--overwrite",
-                                "--quiet", "--threads", "2", "--stage-snapshots"], check=True, capture_output=True)
+                hopper_pack(a, base, seed, d, pack)
             elif not os.path.exists(pack):
                 liggghts_pack(a, base, reference_run(a, base), seed, d, pack)
             for cap in ("total", "spring"):
@@ -141,9 +146,8 @@ def main():
                 t0 = time.monotonic()
                 subprocess.run([a.liggghts, "-in", "in.discharge"], cwd=lig, check=True, capture_output=True)
                 wall = round(time.monotonic() - t0, 2)
-                sys.path.insert(0, tools)
-                out = subprocess.run([sys.executable, os.path.join(tools, "dump_discharge"), lig, "--csv",
-                                      os.path.join(lig, "row.csv")], check=True, capture_output=True, text=True)
+                subprocess.run([sys.executable, os.path.join(tools, "dump_discharge"), lig, "--csv",
+                                os.path.join(lig, "row.csv")], check=True, capture_output=True)
                 r = next(csv.DictReader(open(os.path.join(lig, "row.csv"))))
                 w.writerow(dict(pack=seed, source=a.pack_source, code="liggghts", avalanche_size=r["avalanche_size"],
                                 clog_time=r["clog_time"], censored=r["censored"], wall_seconds=wall))

@@ -16,10 +16,6 @@ namespace hopper {
 /// the two silently): SceneError at the second, naming both lines.
 void reject_duplicate_keys(const YAML::Node& node, const std::string& file, const std::string& where = "");
 
-/// Reads one YAML mapping of a scene file, remembering which keys were read so that any key
-/// left over is reported as unknown (with the list of keys that section accepts). Every
-/// error names file:line. Lengths are a number in metres or a string "<x> d" (particle
-/// diameters), "<x> mm" or "<x> m".
 /// One allowed value of a choice key (YamlSection::choice): its name in the file, what it sets,
 /// and a note said in parentheses after the name when another name is refused.
 template <class T>
@@ -32,6 +28,10 @@ struct Choice {
 /// "a, b or c", each name with its note in parentheses.
 std::string choice_names(const std::vector<std::pair<std::string, std::string>>& names_and_notes);
 
+/// Reads one YAML mapping of a scene file, remembering which keys were read so that any key
+/// left over is reported as unknown (with the list of keys that section accepts). Every
+/// error names file:line. Lengths are a number in metres or a string "<x> d" (particle
+/// diameters), "<x> mm" or "<x> m".
 class YamlSection {
 public:
     YamlSection(YAML::Node node, std::string file, std::string name, Real diameter);
