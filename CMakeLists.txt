@@ -103,6 +103,7 @@ set(HOPPER_CORE_SOURCES
   src/cpu/cpu_backend.cpp
   src/cpu/cpu_replica_pool.cpp
   src/cpu/decomposed_cpu_backend.cpp
+  src/cpu/half_list.cpp
   src/cpu/pair_lanes.cpp
   src/backends/backend_factory.cpp
   mpi/world_comm.cpp

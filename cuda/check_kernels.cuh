@@ -30,7 +30,7 @@ __global__ void observe(V d) {
     if (o.escaped) atomicAdd(&a.escaped, 1ull);
     atomicMax(&a.speed_bits, double_bits(o.speed));
     {
-        const ParticleView p{d.position, d.velocity, nullptr, d.radius, d.mass, d.active, d.id};
+        const ParticleView p = view_of(d);
         const int cur = d.control->parity;
         const RowView row{d.partner[cur], nullptr, i, d.total, d.count[cur][i]};
         const Real deepest = max_overlap_ratio<FS>(c.funnel, d.status[slot].stage.baffle_closed, p, i, row);
@@ -78,7 +78,7 @@ __global__ void drop_baffle_histories(V d, int only_slot) {
         const SlotStatus& st = d.status[slot];
         if (!st.device_stages || st.stage.baffle_closed || st.stage.open_step != st.stage.counters.step) return;
     }
-    const ParticleView p{d.position, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+    const ParticleView p = view_of(d);
     drop_baffle_history<FS>(d.config[slot].funnel, p, i, WallHistoryView{d.wall_history + i, d.total});
 }
 

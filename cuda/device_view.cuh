@@ -86,4 +86,15 @@ struct DeviceView : ParticleFields<DevicePtr> {
     Real skin;
 };
 
+/// The physics' view of the engine's particles (physics/particle_view.hpp): every field of the
+/// list, and the slot-local ids (cell order is not id order).
+HOPPER_HD inline ParticleView view_of(const DeviceView& d) {
+    ParticleView view;
+#define HOPPER_VIEW_FIELD(T, name, width, use, halo, role) view.name = d.name;
+    HOPPER_PARTICLE_FIELDS(HOPPER_VIEW_FIELD)
+#undef HOPPER_VIEW_FIELD
+    view.id = d.id;
+    return view;
+}
+
 }  // namespace hopper::cuda

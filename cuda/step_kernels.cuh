@@ -35,6 +35,14 @@ __device__ void end_step(V& d, cudaGraphConditionalHandle handle, int use_handle
     }
 }
 
+/// Particle i as the kicks and drift see it: its position, velocity and spin at x, v and w (in
+/// the buffers, or copies in registers; w null without friction), its force, torque, mass and
+/// radius from the buffers.
+template <class FS, class V>
+__device__ HOPPER_FORCE_INLINE VerletParticle verlet_particle(const V& d, int64_t i, Vec3& x, Vec3& v, Vec3* w) {
+    return {x, v, w, d.force[i], FS::kFriction ? d.torque[i] : Vec3{}, d.mass[i], d.radius[i]};
+}
+
 /// First half kick and drift; pending particles whose batch has entered become active; exits
 /// below the orifice are counted per slot; the largest displacement since the last rebuild
 /// is reduced for the rebuild decision, which the last block takes (end_step). With kAfterStep the previous step's second half kick
@@ -50,8 +58,9 @@ __global__ void kick_drift(V d, cudaGraphConditionalHandle handle, int use_handl
         uint8_t s = d.active[i];
         if constexpr (kAfterStep) {
             if (st.running && s == kActive)
-                second_half<FS>(d.velocity[i], FS::kFriction ? &d.omega[i] : nullptr, d.force[i],
-                                FS::kFriction ? d.torque[i] : Vec3{}, d.mass[i], d.radius[i], d.fp.dt);
+                second_half<FS>(
+                    verlet_particle<FS>(d, i, d.position[i], d.velocity[i], FS::kFriction ? &d.omega[i] : nullptr),
+                    d.fp.dt);
         }
         if (st.running && s == kPending && d.id[i] < st.stage.inserted) {
             s = kActive;
@@ -61,8 +70,8 @@ __global__ void kick_drift(V d, cudaGraphConditionalHandle handle, int use_handl
             Vec3 x = d.position[i], v = d.velocity[i], w = FS::kFriction ? d.omega[i] : Vec3{};
             uint8_t exited = d.exited[i];
             const SlotConfig& c = d.config[slot];
-            const Passage passage = first_half<FS>(x, v, &w, d.force[i], FS::kFriction ? d.torque[i] : Vec3{},
-                                                   d.mass[i], d.radius[i], d.fp.dt, exited, c.exit_z, c.removal_z);
+            const Passage passage =
+                first_half<FS>(verlet_particle<FS>(d, i, x, v, &w), d.fp.dt, {c.exit_z, c.removal_z}, exited);
             d.position[i] = x;
             d.velocity[i] = v;
             if constexpr (FS::kFriction) d.omega[i] = w;
@@ -118,7 +127,7 @@ __global__ void HOPPER_FORCES_BOUNDS forces(V d) {
     const SlotStatus& st = d.status[slot];
     if (!st.running) return;
     const int cur = d.control->parity;
-    const ParticleView p{d.position, d.velocity, FS::kFriction ? d.omega : nullptr, d.radius, d.mass, d.active, d.id};
+    const ParticleView p = view_of(d);
     const RowView row{d.partner[cur], FS::kFriction ? d.history[cur] : nullptr, i, d.total,
                       d.count[cur][i]};
     const WallHistoryView wall{FS::kFriction ? d.wall_history + i : nullptr, d.total};
@@ -134,8 +143,8 @@ template <class FS, class V>
 __global__ void kick(V d) {
     const int64_t i = blockIdx.x * int64_t(blockDim.x) + threadIdx.x;
     if (i >= d.total || d.active[i] != kActive || !d.status[i / d.n].running) return;
-    second_half<FS>(d.velocity[i], FS::kFriction ? &d.omega[i] : nullptr, d.force[i],
-                    FS::kFriction ? d.torque[i] : Vec3{}, d.mass[i], d.radius[i], d.fp.dt);
+    second_half<FS>(verlet_particle<FS>(d, i, d.position[i], d.velocity[i], FS::kFriction ? &d.omega[i] : nullptr),
+                    d.fp.dt);
 }
 
 }  // namespace kernels

@@ -9,6 +9,7 @@
 #include "backends/backend_factory.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
+#include "physics/particle_view.hpp"
 #include "scene/scene.hpp"
 #include "sim/backend.hpp"
 #include "sim/pour.hpp"
@@ -85,6 +86,20 @@ struct Engine {
 };
 
 /// Two result rows of the same replica agree in every simulated quantity (not the wall time).
+/// A view over a few particles' arrays (omega and id may be null).
+inline ParticleView view_of_arrays(const Vec3* x, const Vec3* v, const Vec3* omega, const Real* radius,
+                                   const Real* mass, const uint8_t* active, const int64_t* id) {
+    ParticleView view;
+    view.position = x;
+    view.velocity = v;
+    view.omega = omega;
+    view.radius = radius;
+    view.mass = mass;
+    view.active = active;
+    view.id = id;
+    return view;
+}
+
 inline void expect_same_row(const ReplicaResult& a, const ReplicaResult& b) {
     EXPECT_EQ(a.replica, b.replica);
     EXPECT_EQ(a.reason, b.reason);

@@ -59,7 +59,7 @@ private:
             ++c.rebuilds;
             m_rebuild_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
-        forces_and_second_kick<FS>(prm, m_baffle_closed, p, m_state.rows, m_pairs);
+        forces_and_second_kick<FS>(prm, m_baffle_closed, p, m_state.rows, m_half, m_pairs);
     }
 
     void rebuild(const ContactRows& old_rows, const std::vector<int32_t>& old_of_new) {
@@ -67,12 +67,14 @@ private:
         build_contact_rows(m_state.particles, m_params.skin, m_params.max_radius, old_rows,
                            old_of_new, FS::kFriction, fresh);
         m_state.rows = std::move(fresh);
+        if constexpr (FS::kFriction) link_half_list(m_state.rows, m_half);  // the frictionless loop needs none
         m_reference = m_state.particles.position;
     }
 
     SimParams m_params;
     SimState m_state;
     std::vector<Vec3> m_reference;  ///< positions at the last rebuild
+    HalfList m_half;      ///< the rows' pairs, each once (derived at each rebuild)
     PairScratch m_pairs;  ///< compute_forces' scratch
     bool m_baffle_closed = true;
     double m_rebuild_seconds = 0;  ///< a profile (rebuild_seconds), not state

@@ -11,7 +11,10 @@ class CpuLocal {
 public:
     explicit CpuLocal(const SimParams& params) : m_params(params) {}
 
-    void upload(LocalState&, bool) {}
+    /// After each rebuild: the new rows' half list (the frictionless loop needs none).
+    void upload(LocalState& s, bool) {
+        if constexpr (FS::kFriction) link_half_list(s.rows, m_half);
+    }
 
     FirstHalfStep first_half(LocalState& s) {
         return kick_drift<FS>(m_params, s.p, s.reference, s.owned.data());
@@ -30,7 +33,7 @@ public:
     }
 
     void second_half(LocalState& s, bool baffle_closed) {
-        forces_and_second_kick<FS>(m_params, baffle_closed, s.p, s.rows, m_pairs, s.owned.data());
+        forces_and_second_kick<FS>(m_params, baffle_closed, s.p, s.rows, m_half, m_pairs, s.owned.data());
     }
 
     /// The owned particles still in the simulation, with their rows (a ghost partner has
@@ -72,6 +75,7 @@ public:
 
 private:
     SimParams m_params;
+    HalfList m_half;      ///< the local rows' pairs, each once (derived at each rebuild)
     PairScratch m_pairs;  ///< compute_forces' scratch
     bool m_baffle_closed = true;
 };

@@ -5,6 +5,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "cpu/half_list.hpp"
 #include "cpu/pair_lanes.hpp"
 #include "model/sim_params.hpp"
 #include "physics/integration.hpp"
@@ -15,17 +16,12 @@
 
 namespace hopper {
 
-/// The share of one pair that both of its rows read, one cache line: the force on body a (b
-/// feels the opposite) and the torques' factors (PairForce): body k's torque is
-/// arm_k * (n x F_t), multiplied in the force scalar by the row that reads it.
-struct alignas(64) PairShare {
-    Vec3 force_on_a;
-    Vec3 n_cross_ft;
-    Real arm_a = 0, arm_b = 0;
-};
+/// The share of one pair that both of its rows read, one cache line: its PairForce held in
+/// Real; the row that reads it multiplies its torque's factors in the force scalar.
+struct alignas(64) PairShare : PairForce<Real> {};
 
 /// compute_forces' scratch, kept between steps: in double, per thread, its touching pairs
-/// waiting for lanes; in the other modes per pair slot (ContactRows::pair_slot) the pair's
+/// waiting for lanes; in the other modes per pair slot (HalfList::pair_slot) the pair's
 /// share (zeros while it is open).
 struct PairScratch {
     std::vector<PairShare> pairs;
@@ -46,17 +42,23 @@ HOPPER_FORCE_INLINE void pair_into_slot(const ForceParams& fp, const ParticleVie
     PairForce<typename FS::ForceReal> f;  // zeros while open
     if (view.active[a] && view.active[j]) pair_force<FS>(fp, view, a, j, &h, f);
     else h = Vec3{};  // a partner is gone: the contact is open
-    out = {vec_cast<Real>(f.force_on_a), vec_cast<Real>(f.n_cross_ft), Real(f.arm_a), Real(f.arm_b)};
+    out = PairShare{f.template as<Real>()};
     if (a_gets) *own = h;
     if (b_gets) *mirror = h;
+}
+
+/// Particle i of the store as the kicks and drift see it.
+template <class FS>
+HOPPER_FORCE_INLINE VerletParticle verlet_particle(ParticleStore& p, int64_t i) {
+    constexpr bool kF = FS::kFriction;
+    return {p.position[i], p.velocity[i], kF ? &p.omega[i] : nullptr, p.force[i], kF ? p.torque[i] : Vec3{},
+            p.mass[i],     p.radius[i]};
 }
 
 /// The second half kick of particle i from its stored force and torque.
 template <class FS>
 HOPPER_FORCE_INLINE void kick_second_half(const SimParams& prm, ParticleStore& p, int64_t i) {
-    constexpr bool kF = FS::kFriction;
-    second_half<FS>(p.velocity[i], kF ? &p.omega[i] : nullptr, p.force[i], kF ? p.torque[i] : Vec3{}, p.mass[i],
-                    p.radius[i], prm.dt);
+    second_half<FS>(verlet_particle<FS>(p, i), prm.dt);
 }
 
 /// Stores particle i's force and torque and, with kKick, gives it the second half kick while
@@ -126,11 +128,12 @@ void forces_by_rows(const ForceLoop& L, ParticleStore& p, ContactRows& rows) {
     }
 }
 
-/// With friction in double: each pair once (the half list, ContactRows::mirror), each thread
+/// With friction in double: each pair once (the half list, HalfList::mirror), each thread
 /// summing its own block of rows as the pairs go by, kLanes touching pairs at a time
 /// (pair_lanes.hpp), from gravity on, writing only its block's sums and history copies.
 template <class FS, bool kKick>
-void forces_in_lanes(const ForceLoop& L, ParticleStore& p, ContactRows& rows, PairScratch& scratch) {
+void forces_in_lanes(const ForceLoop& L, ParticleStore& p, ContactRows& rows, const HalfList& half,
+                     PairScratch& scratch) {
     const int64_t n = static_cast<int64_t>(p.size());
     const int32_t* partner = rows.partner.data();
     const int64_t* row_start = rows.row_start.data();
@@ -148,7 +151,7 @@ void forces_in_lanes(const ForceLoop& L, ParticleStore& p, ContactRows& rows, Pa
 #pragma omp parallel
     {
         const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
-        const PairTargets to{rows.history.data(), rows.mirror.data(), gets,           getting == n, p.force.data(),
+        const PairTargets to{rows.history.data(), half.mirror.data(), gets,           getting == n, p.force.data(),
                              p.torque.data(),     n * t / threads,    n * (t + 1) / threads};
         // a particle with a pair in another block is kicked after every block's loop: that
         // block's thread reads its velocity and spin
@@ -163,8 +166,8 @@ void forces_in_lanes(const ForceLoop& L, ParticleStore& p, ContactRows& rows, Pa
             if (kKick && !between_blocks(i)) store_forces<FS, kKick>(L.prm, p, i, out);
             else store_forces<FS, false>(L.prm, p, i, out);
         };
-        if (to.all_get) sum_block_in_lanes<true>(L.fp, L.view, rows, to, scratch.pending[t], finish);
-        else sum_block_in_lanes<false>(L.fp, L.view, rows, to, scratch.pending[t], finish);
+        if (to.all_get) sum_block_in_lanes<true>(L.fp, L.view, rows, half, to, scratch.pending[t], finish);
+        else sum_block_in_lanes<false>(L.fp, L.view, rows, half, to, scratch.pending[t], finish);
         if (kKick && threads > 1) {
 #pragma omp barrier
             for (int64_t i = to.begin; i < to.end; ++i)
@@ -174,20 +177,20 @@ void forces_in_lanes(const ForceLoop& L, ParticleStore& p, ContactRows& rows, Pa
 }
 
 /// With friction in the other precision modes: each pair once into its slot
-/// (ContactRows::pair_slot), then each particle sums its row from the slots in partner order.
+/// (HalfList::pair_slot), then each particle sums its row from the slots in partner order.
 template <class FS, bool kKick>
-void forces_by_pair_slots(const ForceLoop& L, ParticleStore& p, ContactRows& rows, PairScratch& scratch) {
+void forces_by_pair_slots(const ForceLoop& L, ParticleStore& p, ContactRows& rows, const HalfList& half,
+                          PairScratch& scratch) {
     constexpr bool kF = FS::kFriction;
     using S = typename FS::StateReal;
     const int64_t n = static_cast<int64_t>(p.size());
     const int32_t* partner = rows.partner.data();
     const int64_t* row_start = rows.row_start.data();
-    const int64_t* mirror = rows.mirror.data();
+    const int64_t* mirror = half.mirror.data();
     Vec3* history = rows.history.data();
-    scratch.pairs.resize(rows.pairs);
+    scratch.pairs.resize(half.pairs);
     PairShare* pairs = scratch.pairs.data();
-    const int64_t* first_pair = rows.first_pair.data();
-    const int32_t* slot = rows.pair_slot.data();
+    const int32_t* slot = half.pair_slot.data();
     // a torque is its factors' product in the force scalar, as touching_pair's
     const auto torque = [](Real arm, const Vec3& n_cross_ft) {
         using F = typename FS::ForceReal;
@@ -197,7 +200,7 @@ void forces_by_pair_slots(const ForceLoop& L, ParticleStore& p, ContactRows& row
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < n; ++i) {
         const bool a_gets = L.gets_forces(i);
-        for (int64_t k = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]); k < row_start[i + 1]; ++k) {
+        for (int64_t k = half.own_begin(rows, i); k < row_start[i + 1]; ++k) {
             const int64_t j = partner[k];
             const bool b_gets = L.gets_forces(j);
             if (a_gets || b_gets)
@@ -210,7 +213,7 @@ void forces_by_pair_slots(const ForceLoop& L, ParticleStore& p, ContactRows& row
     for (int64_t i = 0; i < n; ++i) {
         if (!L.gets_forces(i)) continue;
         ForceTorque out = weight<FS>(L.fp, L.view, i);
-        const int64_t first = row_start[i + 1] - (first_pair[i + 1] - first_pair[i]);
+        const int64_t first = half.own_begin(rows, i);
         for (int64_t k = row_start[i]; k < first; ++k) {
             const PairShare& c = pairs[slot[k]];
             accumulate<kF, S>(out, -c.force_on_a, torque(c.arm_b, c.n_cross_ft));
@@ -232,31 +235,29 @@ void forces_by_pair_slots(const ForceLoop& L, ParticleStore& p, ContactRows& row
 /// the same contributions in the same order as particle_forces, so the same bits
 /// (docs/architecture.md "Deterministic"). No atomics.
 template <class FS, bool kKick>
-void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows, PairScratch& scratch,
-            const uint8_t* owned) {
+void forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows, const HalfList& half,
+            PairScratch& scratch, const uint8_t* owned) {
     constexpr bool kF = FS::kFriction;
     const ForceLoop loop{prm,
                          force_params(prm),
-                         ParticleView{p.position.data(), p.velocity.data(), kF ? p.omega.data() : nullptr,
-                                      p.radius.data(), p.mass.data(), p.active.data(), nullptr},
+                         view_of(p, false),
                          baffle_closed,
                          ForceTakers{p.active.data(), owned}};
-    const bool halved = kF && rows.pair_slot.size() == rows.partner.size();
-    if (!halved) return forces_by_rows<FS, kKick>(loop, p, rows);
+    if (!kF || !half.links(rows)) return forces_by_rows<FS, kKick>(loop, p, rows);
     if constexpr (kF) {
         using S = typename FS::StateReal;
         if constexpr (std::is_same_v<S, double> && std::is_same_v<typename FS::ForceReal, double>)
-            forces_in_lanes<FS, kKick>(loop, p, rows, scratch);
+            forces_in_lanes<FS, kKick>(loop, p, rows, half, scratch);
         else
-            forces_by_pair_slots<FS, kKick>(loop, p, rows, scratch);
+            forces_by_pair_slots<FS, kKick>(loop, p, rows, half, scratch);
     }
 }
 
 /// The forces and torques of every moving (owned) particle (forces): what the tests compare.
 template <class FS>
 void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
-                    PairScratch& scratch, const uint8_t* owned = nullptr) {
-    forces<FS, false>(prm, baffle_closed, p, rows, scratch, owned);
+                    const HalfList& half, PairScratch& scratch, const uint8_t* owned = nullptr) {
+    forces<FS, false>(prm, baffle_closed, p, rows, half, scratch, owned);
 }
 
 /// A step's second half: the forces (forces) and each particle's second half kick: right
@@ -264,15 +265,15 @@ void compute_forces(const SimParams& prm, bool baffle_closed, ParticleStore& p, 
 /// where each row computes its own pairs (they read the partners' velocities and spins).
 template <class FS>
 void forces_and_second_kick(const SimParams& prm, bool baffle_closed, ParticleStore& p, ContactRows& rows,
-                            PairScratch& scratch, const uint8_t* owned = nullptr) {
-    forces<FS, true>(prm, baffle_closed, p, rows, scratch, owned);
+                            const HalfList& half, PairScratch& scratch, const uint8_t* owned = nullptr) {
+    forces<FS, true>(prm, baffle_closed, p, rows, half, scratch, owned);
 }
 
 /// Opening the baffle: every particle's baffle contact loses its history (drop_baffle_history).
 template <class FS>
 void drop_baffle_histories(const SimParams& prm, ParticleStore& p) {
     if constexpr (FS::kFriction) {
-        const ParticleView view{p.position.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+        const ParticleView view = view_of(p, false);
         for (int64_t i = 0; i < static_cast<int64_t>(p.size()); ++i)
             drop_baffle_history<FS>(prm.funnel, view, i, WallHistoryView{&p.wall_history[i * kWallSlots], 1});
     }
@@ -291,10 +292,7 @@ FirstHalfStep kick_drift(const SimParams& prm, ParticleStore& p, const std::vect
 #pragma omp parallel for reduction(+ : exits) reduction(max : max_disp2) schedule(static)
     for (int64_t i = 0; i < n; ++i) {
         if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
-        const Passage passage =
-            first_half<FS>(p.position[i], p.velocity[i], FS::kFriction ? &p.omega[i] : nullptr,
-                           p.force[i], FS::kFriction ? p.torque[i] : Vec3{}, p.mass[i], p.radius[i],
-                           dt, p.exited[i], prm.exit_z, prm.removal_z);
+        const Passage passage = first_half<FS>(verlet_particle<FS>(p, i), dt, {prm.exit_z, prm.removal_z}, p.exited[i]);
         exits += passage.exited_now;
         if (passage.removed) {
             p.active[i] = 0;  // out of the simulation from this step on
@@ -314,9 +312,7 @@ Observation observe_particles(const SimParams& prm, const ParticleStore& p, cons
     int64_t active = 0, in_funnel = 0, energy = 0, potential = 0, nonfinite = 0, escaped = 0;
     Real near = 0, top = -1e300, fastest = 0, deepest = 0;
     const Real unit = prm.energy_unit, r_obs = prm.observe_radius;
-    const ParticleView view{p.position.data(), p.velocity.data(),
-                            FS::kFriction ? p.omega.data() : nullptr, p.radius.data(),
-                            p.mass.data(), p.active.data(), p.id.data()};
+    const ParticleView view = view_of(p, true);
 #pragma omp parallel for reduction(+ : active, in_funnel, energy, potential, nonfinite, escaped) \
     reduction(max : near, top, fastest, deepest) schedule(static)
     for (int64_t i = 0; i < n; ++i) {

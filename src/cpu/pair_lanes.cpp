@@ -20,7 +20,7 @@ HOPPER_FORCE_INLINE PairForce<SimdReal> contacts_in_lanes(const ForceParams& fp,
     const auto glued = [&view](const int64_t* i) {
         return SimdReal::from([&](int l) { return static_cast<double>(view.active[i[l]]); }) == SimdReal(kFixedParticle);
     };
-    PairBodies<SimdReal, SimdMask> p{gather_lanes(a, view.x) - gather_lanes(b, view.x),
+    PairBodies<SimdReal, SimdMask> p{gather_lanes(a, view.position) - gather_lanes(b, view.position),
                                      SimdReal{},
                                      gather_lanes(a, view.radius),
                                      gather_lanes(b, view.radius),
@@ -28,7 +28,7 @@ HOPPER_FORCE_INLINE PairForce<SimdReal> contacts_in_lanes(const ForceParams& fp,
                                      gather_lanes(b, view.mass),
                                      glued(a),
                                      glued(b),
-                                     gather_lanes(a, view.v) - gather_lanes(b, view.v),
+                                     gather_lanes(a, view.velocity) - gather_lanes(b, view.velocity),
                                      gather_lanes(a, view.omega),
                                      gather_lanes(b, view.omega)};
     p.dist2 = norm2(p.d);

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/simd_real.hpp"
+#include "cpu/half_list.hpp"
 #include "physics/particle_forces.hpp"
 #include "state/particle_store.hpp"
 
@@ -44,8 +45,8 @@ void add_pairs_in_lanes(const ForceParams& fp, const ParticleView& view, const P
                         const PairTargets& to);
 
 /// The first entry of row i's own pairs (its last entries) whose partner is `limit` or above.
-inline int64_t own_pairs_below(const ContactRows& rows, int64_t i, int64_t limit) {
-    const int64_t begin = rows.row_start[i + 1] - (rows.first_pair[i + 1] - rows.first_pair[i]);
+inline int64_t own_pairs_below(const ContactRows& rows, const HalfList& half, int64_t i, int64_t limit) {
+    const int64_t begin = half.own_begin(rows, i);
     int64_t k = rows.row_start[i + 1];
     while (k > begin && rows.partner[k - 1] >= limit) --k;
     return k;
@@ -75,14 +76,14 @@ public:
     template <bool kPartnersHere>
     HOPPER_FORCE_INLINE int64_t own(int64_t a, int64_t begin, int64_t end, PendingPair* pending, int64_t queued) const {
         const bool a_gets = kAllGet || m_gets[a] != 0, a_active = kAllGet || m_view.active[a] != 0;
-        const Vec3 xa = m_view.x[a];
+        const Vec3 xa = m_view.position[a];
         const Real ra = m_view.radius[a];
         for (int64_t k = begin; k < end; ++k) {
             const int64_t j = m_partner[k], k_mirror = m_mirror[k];
             const bool b_gets = kPartnersHere && (kAllGet || m_gets[j] != 0);
             if (!a_gets && !b_gets) continue;
             const bool b_active = kAllGet || m_view.active[j] != 0;
-            const bool touches = a_active & b_active & !spheres_apart<Real>(norm2(xa - m_view.x[j]), ra + m_view.radius[j]);
+            const bool touches = a_active & b_active & !spheres_apart<Real>(norm2(xa - m_view.position[j]), ra + m_view.radius[j]);
             pending[queued] = {static_cast<int32_t>(a), static_cast<int32_t>(j), k, m_history[a_gets ? k : k_mirror]};
             queued += touches;
             if (a_gets) m_history[k] = Vec3{};
@@ -95,12 +96,12 @@ public:
     /// b's side is written here.
     int64_t partners(int64_t b, int64_t begin, int64_t end, PendingPair* pending, int64_t queued) const {
         if (!kAllGet && m_gets[b] == 0) return queued;
-        const Vec3 xb = m_view.x[b];
+        const Vec3 xb = m_view.position[b];
         const Real rb = m_view.radius[b];
         for (int64_t k = begin; k < end; ++k) {
             const int64_t a = m_partner[k];
             const bool touches = (kAllGet || (m_view.active[a] != 0 && m_view.active[b] != 0)) &&
-                                 !spheres_apart<Real>(norm2(m_view.x[a] - xb), m_view.radius[a] + rb);
+                                 !spheres_apart<Real>(norm2(m_view.position[a] - xb), m_view.radius[a] + rb);
             pending[queued] = {static_cast<int32_t>(a), static_cast<int32_t>(b), m_mirror[k], m_history[k]};
             queued += touches;
             m_history[k] = Vec3{};
@@ -125,11 +126,10 @@ private:
 /// while it holds a full set of lanes, so a pair's data are still in cache. Once every pair of
 /// particle i is in its sum, finish(i) is called, in order of i.
 template <bool kAllGet, class Finish>
-void sum_block_in_lanes(const ForceParams& fp, const ParticleView& view, const ContactRows& rows,
+void sum_block_in_lanes(const ForceParams& fp, const ParticleView& view, const ContactRows& rows, const HalfList& half,
                         const PairTargets& to, std::vector<PendingPair>& queue, Finish&& finish) {
     const PairQueue<kAllGet> pairs(view, rows, to);
     const int64_t* const row_start = rows.row_start.data();
-    const int64_t* const first_pair = rows.first_pair.data();
     const int64_t begin = to.begin, end = to.end;
     const bool first_block = begin == 0, last_block = end == static_cast<int64_t>(rows.rows());
     const auto room = [&](int64_t queued, int64_t more) {
@@ -155,8 +155,8 @@ void sum_block_in_lanes(const ForceParams& fp, const ParticleView& view, const C
     }
     int64_t finished = begin;
     for (int64_t a = begin; a < end; ++a) {
-        const int64_t own_begin = row_start[a + 1] - (first_pair[a + 1] - first_pair[a]);
-        const int64_t here_end = last_block ? row_start[a + 1] : own_pairs_below(rows, a, end);
+        const int64_t own_begin = half.own_begin(rows, a);
+        const int64_t here_end = last_block ? row_start[a + 1] : own_pairs_below(rows, half, a, end);
         PendingPair* const pending = room(queued, row_start[a + 1] - own_begin);
         queued = pairs.template own<true>(a, own_begin, here_end, pending, queued);
         if (!last_block) queued = pairs.template own<false>(a, here_end, row_start[a + 1], pending, queued);

@@ -3,6 +3,7 @@
 
 #include "core/host_device.hpp"
 #include "physics/hertz_mindlin.hpp"
+#include "physics/particle_view.hpp"
 #include "physics/walls.hpp"
 
 namespace hopper {
@@ -13,22 +14,6 @@ namespace hopper {
 /// mass). The GPU uses other values for its own states (cuda/device_layout.hpp).
 constexpr uint8_t kMovingParticle = 1;
 constexpr uint8_t kFixedParticle = 4;
-
-/// Read-only particle fields as plain pointers (both backends' stores are SoA). `omega` is null
-/// without friction. `id` may be null where indices follow particle id (then comparing indices
-/// compares ids); a store in another order (ghosts, cell order) passes its ids.
-struct ParticleView {
-    const Vec3* x;
-    const Vec3* v;
-    const Vec3* omega;
-    const Real* radius;
-    const Real* mass;
-    const uint8_t* active;
-    const int64_t* id;
-
-    /// Canonical orientation of a pair: the lower id is body a.
-    HOPPER_HD bool first_of_pair(int64_t i, int64_t j) const { return id ? id[i] < id[j] : i < j; }
-};
 
 /// One particle's contact row: entry e is at begin + e * stride (CSR rows on the CPU, column-
 /// major padded rows on the GPU), sorted by partner id; `history` is null without friction.
@@ -117,21 +102,6 @@ HOPPER_HD HOPPER_FORCE_INLINE Contribution wall_contribution(const PairMaterial&
     return out;
 }
 
-/// One pair's contact in canonical orientation (lower id = body a): the force on a, the
-/// torques on a and on b, and whether they touch. Computed once, it serves both rows of the
-/// pair (the CPU's half-list loop); a row computing it for itself keeps its own body's share.
-struct PairContribution {
-    Vec3 force_on_a{};
-    Vec3 torque_on_a{};
-    Vec3 torque_on_b{};
-    bool touching = false;
-
-    /// Body i's share: a's, or b's (the opposite force; x - y and x + (-y) round alike).
-    HOPPER_HD Contribution on(bool i_is_a) const {
-        return {i_is_a ? force_on_a : -force_on_a, i_is_a ? torque_on_a : torque_on_b, touching};
-    }
-};
-
 /// What a touching pair's contact reads of its two bodies a and b, in scalar S (a double, or
 /// SimdReal with one pair per lane); M says per body whether it is glued (bool, or a SimdMask).
 template <class S, class M = bool>
@@ -145,7 +115,9 @@ struct PairBodies {
 };
 
 /// The force on a of one touching pair and its torques on a and on b, in scalar F, the torques
-/// kept as contact_torque's two factors: body k's is arm_k * (n x F_t), arm_k = -c_k.
+/// kept as contact_torque's two factors: body k's is arm_k * (n x F_t), arm_k = -c_k. Computed
+/// once, it serves both rows of the pair (the CPU's half-list loops); a row computing it for
+/// itself keeps its own body's share (on).
 template <class F>
 struct PairForce {
     Vec3T<F> force_on_a;
@@ -154,6 +126,15 @@ struct PairForce {
 
     HOPPER_HD Vec3T<F> torque_on_a() const { return arm_a * n_cross_ft; }
     HOPPER_HD Vec3T<F> torque_on_b() const { return arm_b * n_cross_ft; }
+    /// Body a's share, or b's (the opposite force; x - y and x + (-y) round alike), in Real.
+    HOPPER_HD Contribution on(bool a) const {
+        return {vec_cast<Real>(a ? force_on_a : -force_on_a), vec_cast<Real>(a ? torque_on_a() : torque_on_b()), true};
+    }
+    /// The same values in scalar G (exact where G is as wide or wider).
+    template <class G>
+    HOPPER_HD PairForce<G> as() const {
+        return {vec_cast<G>(force_on_a), vec_cast<G>(n_cross_ft), G(arm_a), G(arm_b)};
+    }
 };
 
 /// Whether spheres whose centres are dist2 apart squared, radii summing to sum_r, are apart:
@@ -205,7 +186,7 @@ HOPPER_HD HOPPER_FORCE_INLINE bool pair_force(const ForceParams& prm, const Part
     PairBodies<S> bodies;
     bodies.ra = S(p.radius[a]);
     bodies.rb = S(p.radius[b]);
-    bodies.d = vec_cast<S>(p.x[a]) - vec_cast<S>(p.x[b]);
+    bodies.d = vec_cast<S>(p.position[a]) - vec_cast<S>(p.position[b]);
     const S sum_r = bodies.ra + bodies.rb;
     bodies.dist2 = norm2(bodies.d);
     if (spheres_apart<S>(bodies.dist2, sum_r)) {
@@ -216,7 +197,7 @@ HOPPER_HD HOPPER_FORCE_INLINE bool pair_force(const ForceParams& prm, const Part
     bodies.mb = S(p.mass[b]);
     bodies.fixed_a = p.active[a] == kFixedParticle;
     bodies.fixed_b = p.active[b] == kFixedParticle;
-    bodies.vr = vec_cast<S>(p.v[a]) - vec_cast<S>(p.v[b]);
+    bodies.vr = vec_cast<S>(p.velocity[a]) - vec_cast<S>(p.velocity[b]);
     if constexpr (kF) {
         bodies.wa = vec_cast<S>(p.omega[a]);
         bodies.wb = vec_cast<S>(p.omega[b]);
@@ -225,22 +206,7 @@ HOPPER_HD HOPPER_FORCE_INLINE bool pair_force(const ForceParams& prm, const Part
     return true;
 }
 
-/// pair_force's result as the force on a and the torques on a and on b (zeros and not touching
-/// where they are apart).
-template <class FS>
-HOPPER_HD HOPPER_FORCE_INLINE PairContribution pair_contribution(const ForceParams& prm, const ParticleView& p,
-                                                    int64_t a, int64_t b, Vec3* hist) {
-    PairContribution out;
-    PairForce<typename FS::ForceReal> f;
-    if (!pair_force<FS>(prm, p, a, b, hist, f)) return out;
-    out.force_on_a = vec_cast<Real>(f.force_on_a);
-    out.torque_on_a = vec_cast<Real>(f.torque_on_a());
-    out.torque_on_b = vec_cast<Real>(f.torque_on_b());
-    out.touching = true;
-    return out;
-}
-
-/// Entry e of particle i's row, in canonical orientation (pair_contribution), so the two rows
+/// Entry e of particle i's row, in canonical orientation (pair_force), so the two rows
 /// that hold a pair compute bit-identical forces and histories (docs/architecture.md
 /// "Deterministic"); the force and torque returned are those on i. The history of an open
 /// contact (partner gone or separated) is reset.
@@ -255,7 +221,9 @@ HOPPER_HD inline Contribution row_contribution(const ForceParams& prm, const Par
         return Contribution{};
     }
     const bool i_is_a = p.first_of_pair(i, j);
-    return pair_contribution<FS>(prm, p, i_is_a ? i : j, i_is_a ? j : i, hist).on(i_is_a);
+    PairForce<typename FS::ForceReal> f;
+    if (!pair_force<FS>(prm, p, i_is_a ? i : j, i_is_a ? j : i, hist, f)) return Contribution{};
+    return f.on(i_is_a);
 }
 
 /// The walls a particle may touch, in the order their forces are summed.
@@ -271,7 +239,7 @@ HOPPER_HD HOPPER_FORCE_INLINE Contribution wall_term(const ForceParams& prm, con
     constexpr bool kF = FS::kFriction;
     using S = typename FS::StateReal;
     using F = typename FS::ForceReal;
-    const Vec3T<S> xi = vec_cast<S>(p.x[i]), vi = vec_cast<S>(p.v[i]);
+    const Vec3T<S> xi = vec_cast<S>(p.position[i]), vi = vec_cast<S>(p.velocity[i]);
     const Vec3T<S> wi = kF ? vec_cast<S>(p.omega[i]) : Vec3T<S>{};
     const S ri = S(p.radius[i]), mi = S(p.mass[i]);
     const PairMaterial& pw = prm.particle_wall;
@@ -295,7 +263,7 @@ template <class FS>
 HOPPER_HD inline void drop_baffle_history(const FunnelGeometry& g, const ParticleView& p, int64_t i,
                                           const WallHistoryView& wall) {
     if constexpr (FS::kFriction) {
-        const int slot = baffle_history_slot<FS::kCone>(g, vec_cast<typename FS::StateReal>(p.x[i]));
+        const int slot = baffle_history_slot<FS::kCone>(g, vec_cast<typename FS::StateReal>(p.position[i]));
         if (slot >= 0) *wall.slot(slot) = Vec3{};
     }
 }
@@ -306,14 +274,14 @@ template <class FS>
 HOPPER_HD inline Real max_overlap_ratio(const FunnelGeometry& g, bool baffle_closed,
                                         const ParticleView& p, int64_t i, const RowView& row) {
     using S = typename FS::StateReal;
-    const Vec3T<S> xi = vec_cast<S>(p.x[i]);
+    const Vec3T<S> xi = vec_cast<S>(p.position[i]);
     const S ri = S(p.radius[i]);
     S worst = 0;
     for (int32_t e = 0; e < row.count; ++e) {
         const int64_t j = row.partner[row.begin + e * row.stride];
         if (!p.active[j]) continue;
         const S rj = S(p.radius[j]);
-        const S dn = ri + rj - hd::sqrt(norm2(vec_cast<S>(p.x[j]) - xi));
+        const S dn = ri + rj - hd::sqrt(norm2(vec_cast<S>(p.position[j]) - xi));
         if (dn > 0) worst = hd::fmax(worst, dn / hd::fmin(ri, rj));
     }
     const WallContactT<S> walls[kWallTerms] = {cylinder_contact(g, xi, ri),

@@ -19,33 +19,47 @@ struct FirstHalfStep {
     Real max_disp2 = 0;  ///< largest squared displacement since the last rebuild
 };
 
-/// Velocity Verlet's first half for one moving particle (docs/model.md §6): the half kick of
-/// v and, with friction, of the spin `w` (nullptr without), and the drift; then the outlet's
-/// rules (docs/model.md §7): counted out once, when its centre passes below exit_z (`exited`
-/// set), and removed below removal_z. Both backends step every particle with this function.
+/// One moving particle as velocity Verlet's kicks and drift see it: its position, velocity and
+/// spin, changed in place (the spin null without friction), and the force, torque, mass and
+/// radius they read. Each backend makes it from its own fields.
+struct VerletParticle {
+    Vec3& x;
+    Vec3& v;
+    Vec3* w;
+    Vec3 f, t;
+    Real m, r;
+};
+
+/// The outlet's planes (docs/model.md §7): a particle is counted out below exit_z, removed
+/// below removal_z.
+struct OutletPlanes {
+    Real exit_z, removal_z;
+};
+
+/// Velocity Verlet's half kick (docs/model.md §6) of v and, with friction, of the spin.
 template <class FS>
-HOPPER_HD HOPPER_FORCE_INLINE Passage first_half(Vec3& x, Vec3& v, Vec3* w, Vec3 f, Vec3 t,
-                                                 Real m, Real r, Real dt, uint8_t& exited,
-                                                 Real exit_z, Real removal_z) {
+HOPPER_HD HOPPER_FORCE_INLINE void second_half(const VerletParticle& p, Real dt) {
     using S = typename FS::StateReal;
-    half_kick<S>(v, f, 1 / m, dt);
-    if constexpr (FS::kFriction) half_kick<S>(*w, t, 1 / sphere_inertia(m, r), dt);
-    drift<S>(x, v, dt);
+    half_kick<S>(p.v, p.f, 1 / p.m, dt);
+    if constexpr (FS::kFriction) half_kick<S>(*p.w, p.t, 1 / sphere_inertia(p.m, p.r), dt);
+}
+
+/// Velocity Verlet's first half for one moving particle (docs/model.md §6): the half kick
+/// (second_half's, with the last step's force) and the drift; then the outlet's rules
+/// (docs/model.md §7): counted out once, when its centre passes below exit_z (`exited` set),
+/// and removed below removal_z. Both backends step every particle with this function.
+template <class FS>
+HOPPER_HD HOPPER_FORCE_INLINE Passage first_half(const VerletParticle& p, Real dt, OutletPlanes outlet,
+                                                 uint8_t& exited) {
+    second_half<FS>(p, dt);
+    drift<typename FS::StateReal>(p.x, p.v, dt);
     Passage out;
-    if (!exited && x.z < exit_z) {
+    if (!exited && p.x.z < outlet.exit_z) {
         exited = 1;
         out.exited_now = true;
     }
-    out.removed = x.z < removal_z;
+    out.removed = p.x.z < outlet.removal_z;
     return out;
-}
-
-/// Velocity Verlet's second half kick, with the new force and torque.
-template <class FS>
-HOPPER_HD HOPPER_FORCE_INLINE void second_half(Vec3& v, Vec3* w, Vec3 f, Vec3 t, Real m, Real r, Real dt) {
-    using S = typename FS::StateReal;
-    half_kick<S>(v, f, 1 / m, dt);
-    if constexpr (FS::kFriction) half_kick<S>(*w, t, 1 / sphere_inertia(m, r), dt);
 }
 
 /// The neighbour rows are rebuilt once some particle has moved more than half the skin since

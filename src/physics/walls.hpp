@@ -3,6 +3,7 @@
 
 #include "core/host_device.hpp"
 #include "core/vec3.hpp"
+#include "state/particle_fields.hpp"
 
 namespace hopper {
 
@@ -31,7 +32,7 @@ struct FunnelGeometry {
 /// On a flat bottom the closed baffle is part of that surface too (one plane); only on a cone,
 /// where it meets the face at a corner, has it a slot of its own.
 enum WallSlot : int { kWallCylinder = 0, kWallBottom = 1, kWallBaffle = 2 };
-constexpr int kWallSlots = 3;
+static_assert(kWallBaffle + 1 == kWallSlots, "a particle's wall-history slots (state/particle_fields.hpp)");
 
 /// A particle-wall contact: distance from the closest wall point to the centre and the unit
 /// normal pointing from that wall point to the centre. Walls are spheres of infinite radius

@@ -135,8 +135,7 @@ void ReplicaRun::overlap_watchdog(const Observation& totals) const {
     const ParticleStore& p = state.particles;
     std::string culprits;
     if (state.rows.rows() == p.size()) {
-        const ParticleView view{p.position.data(), p.velocity.data(), nullptr, p.radius.data(),
-                                p.mass.data(), p.active.data(), p.id.data()};
+        const ParticleView view = view_of(p, true);
         const bool closed = m_stage.baffle_closed;
         const Features features = derive_features(m_scene);
         int listed = 0;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace hopper {
 
@@ -75,52 +74,6 @@ struct CellGrid {
     }
 };
 
-/// Fills the rows' half list (ContactRows::mirror, pair_slot, first_pair). The rows are
-/// symmetric (the cutoff test is), so every pair is found in both rows; a row's partners are
-/// sorted by index, so the pairs it is body a of (partner above it) are its last entries.
-/// Rows that are not symmetric get no half list (every row then computes its own entries).
-void link_pairs(ContactRows& rows) {
-    const int32_t n = static_cast<int32_t>(rows.rows());
-    const int64_t total = rows.row_start[n];
-    rows.mirror.clear();
-    rows.pair_slot.clear();
-    rows.first_pair.clear();
-    rows.pairs = 0;
-    if (total > std::numeric_limits<int32_t>::max()) return;  // too many for 32-bit slots: no half list
-    std::vector<int64_t> mirror(total, -1);
-    std::vector<int32_t> pair_slot(total, -1);
-    std::vector<int64_t> first_pair(n + 1, 0);
-#pragma omp parallel for schedule(static)
-    for (int32_t i = 0; i < n; ++i) {
-        const auto row_end = rows.partner.begin() + rows.row_start[i + 1];
-        first_pair[i + 1] = row_end - std::upper_bound(rows.partner.begin() + rows.row_start[i], row_end, i);
-    }
-    for (int32_t i = 0; i < n; ++i) first_pair[i + 1] += first_pair[i];
-    int64_t unmatched = 0;
-#pragma omp parallel for schedule(static) reduction(+ : unmatched)
-    for (int32_t i = 0; i < n; ++i) {
-        int64_t slot = first_pair[i];
-        for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k) {
-            const int32_t j = rows.partner[k];
-            const auto first = rows.partner.begin() + rows.row_start[j];
-            const auto last = rows.partner.begin() + rows.row_start[j + 1];
-            const auto it = std::lower_bound(first, last, i);
-            if (it != last && *it == i) mirror[k] = it - rows.partner.begin();
-            else ++unmatched;
-            if (j > i) pair_slot[k] = static_cast<int32_t>(slot++);
-        }
-    }
-    if (unmatched > 0) return;
-#pragma omp parallel for schedule(static)
-    for (int32_t i = 0; i < n; ++i)
-        for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k)
-            if (rows.partner[k] < i) pair_slot[k] = pair_slot[mirror[k]];
-    rows.mirror = std::move(mirror);
-    rows.pair_slot = std::move(pair_slot);
-    rows.first_pair = std::move(first_pair);
-    rows.pairs = rows.first_pair[n];
-}
-
 }  // namespace
 
 void build_contact_rows(const ParticleStore& p, Real skin, Real max_radius,
@@ -167,7 +120,6 @@ void build_contact_rows(const ParticleStore& p, Real skin, Real max_radius,
                 rows.history[e] = old_rows.history[a];
         }
     }
-    if (with_history) link_pairs(rows);  // the frictionless loop computes each row for itself
 }
 
 }  // namespace hopper

@@ -9,7 +9,6 @@ namespace hopper {
 /// 2 r_max + skin): partners j != i with |x_i - x_j| < r_i + r_j + skin, sorted by partner id.
 /// The history of each pair is carried over from old_rows by partner id (a new pair starts
 /// from zero); old_of_new maps a particle's index to its index in old_rows (-1: new particle).
-/// With history, each entry's half-list links (ContactRows::mirror, pair_slot) are filled too.
 void build_contact_rows(const ParticleStore& particles, Real skin, Real max_radius,
                         const ContactRows& old_rows, const std::vector<int32_t>& old_of_new,
                         bool with_history, ContactRows& rows);

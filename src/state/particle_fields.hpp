@@ -3,9 +3,11 @@
 
 #include "core/host_device.hpp"
 #include "core/vec3.hpp"
-#include "physics/walls.hpp"
 
 namespace hopper {
+
+/// Tangential-history slots of a particle's wall contacts, one per WallSlot (physics/walls.hpp).
+constexpr int kWallSlots = 3;
 
 /// Who needs a field: every scene, or only one with friction (spins, torques, wall histories).
 enum class FieldUse : uint8_t { kAlways, kRotation };

@@ -3,7 +3,6 @@
 #include <vector>
 
 #include "core/vec3.hpp"
-#include "physics/walls.hpp"
 #include "state/particle_fields.hpp"
 
 namespace hopper {
@@ -39,17 +38,6 @@ struct ContactRows {
     std::vector<int32_t> partner;       ///< partner index in the store
     std::vector<int64_t> partner_id;    ///< partner id (the history key across rebuilds)
     std::vector<Vec3> history;          ///< tangential displacement xi [m], only with friction
-    /// Derived, not state: the half list the CPU's friction force loop computes each pair once
-    /// with (cpu/force_loops.hpp), filled by build_contact_rows; rows assembled elsewhere leave
-    /// it empty, and every row then computes its own entries. mirror[k]: the pair's entry in
-    /// the partner's row (-1: none); pair_slot[k]: the pair's slot in the list of pairs,
-    /// numbered in row order of their body a (the lower index), or -1 where the partner has no
-    /// mirror. first_pair[i]: the slot of row i's first own pair (those are its last entries,
-    /// in slot order), size N + 1. Either every entry has a mirror and a slot, or these are empty.
-    std::vector<int64_t> mirror;
-    std::vector<int32_t> pair_slot;
-    std::vector<int64_t> first_pair;
-    int64_t pairs = 0;  ///< slots in use
 
     std::size_t rows() const { return row_start.size() - 1; }
     void clear() {
@@ -57,10 +45,6 @@ struct ContactRows {
         partner.clear();
         partner_id.clear();
         history.clear();
-        mirror.clear();
-        pair_slot.clear();
-        first_pair.clear();
-        pairs = 0;
     }
 };
 

@@ -33,8 +33,7 @@ struct WallLoads {
 /// contact advances its spring). Bins of height h / kBins up to the top centre h.
 WallLoads wall_loads(const SimParams& prm, ParticleStore p, Real height) {
     using FS = FeatureSet<true, false>;
-    const ParticleView view{p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(),
-                            p.mass.data(), p.active.data(), p.id.data()};
+    const ParticleView view = view_of(p, true);
     const ForceParams fp = force_params(prm);
     WallLoads l;
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "cpu/force_loops.hpp"
+#include "cpu/half_list.hpp"
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
 #include "state/contact_rows_builder.hpp"
@@ -31,6 +32,7 @@ bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof
 struct Pack {
     SimParams prm;
     SimState state;
+    HalfList half;
 };
 
 Pack random_pack() {
@@ -58,11 +60,12 @@ Pack random_pack() {
     out.prm.max_radius = 1.03 * r;
     ContactRows& rows = out.state.rows;
     build_contact_rows(p, out.prm.skin, out.prm.max_radius, ContactRows{}, {}, true, rows);
+    link_half_list(rows, out.half);
     for (std::size_t i = 0; i < p.size(); ++i)
         for (int64_t k = rows.row_start[i]; k < rows.row_start[i + 1]; ++k)
             if (rows.partner[k] > static_cast<int32_t>(i)) {
                 rows.history[k] = {1e-8 * u(rng), 1e-8 * u(rng), 1e-8 * u(rng)};
-                rows.history[rows.mirror[k]] = rows.history[k];
+                rows.history[out.half.mirror[k]] = rows.history[k];
             }
     return out;
 }
@@ -70,8 +73,7 @@ Pack random_pack() {
 /// Each moving (owned) particle's sum by particle_forces over its own row, in place.
 template <class FS = Friction>
 void per_row_forces(const SimParams& prm, ParticleStore& p, ContactRows& rows, const uint8_t* owned) {
-    const ParticleView view{p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(),
-                            p.mass.data(), p.active.data(), p.id.data()};
+    const ParticleView view = view_of(p, true);
     const ForceParams fp = force_params(prm);
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.active[i] != kMovingParticle || (owned && !owned[i])) continue;
@@ -110,7 +112,7 @@ void expect_half_list_equals_rows(const Pack& pack, int threads) {
     PairScratch scratch;
     omp_set_num_threads(threads);
     for (int step = 0; step < 3; ++step) {
-        compute_forces<FS>(pack.prm, true, half.particles, half.rows, scratch);
+        compute_forces<FS>(pack.prm, true, half.particles, half.rows, pack.half, scratch);
         per_row_forces<FS>(pack.prm, reference.particles, reference.rows, nullptr);
     }
     omp_set_num_threads(1);
@@ -119,8 +121,8 @@ void expect_half_list_equals_rows(const Pack& pack, int threads) {
 
 TEST(HalfList, EveryPairOnceGivesTheBitsOfEveryRowForItself) {
     const Pack pack = random_pack();
-    ASSERT_EQ(pack.state.rows.mirror.size(), pack.state.rows.partner.size());
-    ASSERT_GT(pack.state.rows.pairs, 2 * static_cast<int64_t>(pack.state.particles.size()));
+    ASSERT_TRUE(pack.half.links(pack.state.rows));
+    ASSERT_GT(pack.half.pairs, 2 * static_cast<int64_t>(pack.state.particles.size()));
     // 1 thread: one block; 2 and 3: pairs crossing blocks (the lattice's layers are in index
     // order), a middle block with both kinds
     for (int threads = 1; threads <= 3; ++threads) {
@@ -130,7 +132,7 @@ TEST(HalfList, EveryPairOnceGivesTheBitsOfEveryRowForItself) {
     // the glued particle gets no force; its partners feel it as a body of infinite mass
     SimState half = pack.state;
     PairScratch scratch;
-    compute_forces<Friction>(pack.prm, true, half.particles, half.rows, scratch);
+    compute_forces<Friction>(pack.prm, true, half.particles, half.rows, pack.half, scratch);
     EXPECT_TRUE(same_bits(half.particles.force[7], pack.state.particles.force[7]));
 }
 
@@ -149,15 +151,12 @@ TEST(HalfList, EveryParticleMovingAndMixedPrecisionAgreeToo) {
 template <class FS>
 void expect_fused_kick_equals_kick_after_forces(bool half_list) {
     Pack pack = random_pack();
-    if (!half_list) {
-        pack.state.rows.mirror.clear();
-        pack.state.rows.pair_slot.clear();
-    }
+    if (!half_list) pack.half.clear();
     SimState fused = pack.state, apart = pack.state;
     PairScratch scratch_fused, scratch_apart;
     omp_set_num_threads(2);
-    forces_and_second_kick<FS>(pack.prm, true, fused.particles, fused.rows, scratch_fused);
-    compute_forces<FS>(pack.prm, true, apart.particles, apart.rows, scratch_apart);
+    forces_and_second_kick<FS>(pack.prm, true, fused.particles, fused.rows, pack.half, scratch_fused);
+    compute_forces<FS>(pack.prm, true, apart.particles, apart.rows, pack.half, scratch_apart);
     omp_set_num_threads(1);
     ParticleStore& p = apart.particles;
     int kicked = 0, moving = 0;
@@ -165,7 +164,8 @@ void expect_fused_kick_equals_kick_after_forces(bool half_list) {
         EXPECT_TRUE(same_bits(fused.particles.force[i], p.force[i])) << "force on " << i;
         moving += p.active[i] == kMovingParticle;
         if (p.active[i] == kMovingParticle)
-            second_half<FS>(p.velocity[i], &p.omega[i], p.force[i], p.torque[i], p.mass[i], p.radius[i],
+            second_half<FS>({p.position[i], p.velocity[i], &p.omega[i], p.force[i], p.torque[i], p.mass[i],
+                             p.radius[i]},
                             pack.prm.dt);
         EXPECT_TRUE(same_bits(fused.particles.velocity[i], p.velocity[i])) << "velocity of " << i;
         EXPECT_TRUE(same_bits(fused.particles.omega[i], p.omega[i])) << "spin of " << i;
@@ -188,12 +188,32 @@ TEST(HalfList, GhostsAndRowsWithoutAHalfListAgreeToo) {
     std::vector<uint8_t> owned(pack.state.particles.size());
     for (std::size_t i = 0; i < owned.size(); ++i) owned[i] = pack.state.particles.position[i].z < 1.5e-3;
     SimState half = pack.state, reference = pack.state, unlinked = pack.state;
-    unlinked.rows.mirror.clear();
-    unlinked.rows.pair_slot.clear();
     PairScratch scratch, scratch_unlinked;
-    compute_forces<Friction>(pack.prm, true, half.particles, half.rows, scratch, owned.data());
-    compute_forces<Friction>(pack.prm, true, unlinked.particles, unlinked.rows, scratch_unlinked, owned.data());
+    compute_forces<Friction>(pack.prm, true, half.particles, half.rows, pack.half, scratch, owned.data());
+    compute_forces<Friction>(pack.prm, true, unlinked.particles, unlinked.rows, HalfList{}, scratch_unlinked,
+                             owned.data());
     per_row_forces(pack.prm, reference.particles, reference.rows, owned.data());
     expect_same_bits(half, reference);
     expect_same_bits(unlinked, reference);
+}
+
+TEST(HalfList, APairListedInOneRowOnlyGetsNoHalfList) {
+    // rows 0: {1, 2}, 1: {0}, 2: {} (the pair 0-2 is missing from row 2)
+    ContactRows rows;
+    rows.row_start = {0, 2, 3, 3};
+    rows.partner = {1, 2, 0};
+    rows.partner_id = {1, 2, 0};
+    HalfList half;
+    link_half_list(rows, half);
+    EXPECT_FALSE(half.links(rows));
+    rows.row_start.back() = 4;  // the mirror of 0-2 added: every pair in both rows
+    rows.partner.push_back(0);
+    rows.partner_id.push_back(0);
+    link_half_list(rows, half);
+    ASSERT_TRUE(half.links(rows));
+    EXPECT_EQ(half.pairs, 2);
+    EXPECT_EQ(half.mirror, (std::vector<int64_t>{2, 3, 0, 1}));
+    EXPECT_EQ(half.pair_slot, (std::vector<int32_t>{0, 1, 0, 1}));
+    EXPECT_EQ(half.own_begin(rows, 0), 0);
+    EXPECT_EQ(half.own_begin(rows, 1), 3);
 }

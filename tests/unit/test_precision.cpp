@@ -37,7 +37,7 @@ PairResult pair_contact(Real z, Real overlap) {
     const int64_t id[2] = {0, 1};
     const int32_t partner[1] = {1};
     Vec3 history[1] = {{1e-9 / 3, -2e-9 / 7, 0}};
-    const ParticleView p{x, v, w, radius, mass, active, id};
+    const ParticleView p = test::view_of_arrays(x, v, w, radius, mass, active, id);
     const RowView row{partner, history, 0, 1, 1};
     Vec3 wall[kWallSlots] = {};
     const WallHistoryView walls{wall, 1};

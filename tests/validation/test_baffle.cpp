@@ -48,8 +48,7 @@ template <class FS>
 std::pair<Vec3, int> wall_force(const SimParams& prm, const ParticleStore& p, bool baffle_closed) {
     Vec3 hist[kWallSlots];
     for (int s = 0; s < kWallSlots; ++s) hist[s] = p.wall_history[s];
-    const ParticleView view{p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(),
-                            p.mass.data(), p.active.data(), p.id.data()};
+    const ParticleView view = view_of(p, true);
     Vec3 f{};
     int touching = 0;
     for (int s = 0; s < kWallTerms; ++s) {
@@ -118,8 +117,7 @@ TEST(Baffle, ForceIsContinuousAcrossTheRimWhileClosed) {
         Pourer(scene, 0).insert(p, -1e300);
         p.position[0] = {r_o - direction * 200 * dx, 0, kR - single_contact_overlap()};
         p.velocity[0] = {direction * dx / dt, 0, 0};
-        const ParticleView view{p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(),
-                                p.mass.data(), p.active.data(), p.id.data()};
+        const ParticleView view = view_of(p, true);
         Vec3 previous{};
         Real worst_jump = 0;
         for (int step = 0; step < 400; ++step) {

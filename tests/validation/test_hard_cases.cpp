@@ -22,7 +22,7 @@ Vec3 wall_force(const SimParams& prm, Vec3 x) {
     const Vec3 v{};
     const Real r = prm.max_radius, m = 1.309e-6;
     const uint8_t active = 1;
-    const ParticleView p{&x, &v, nullptr, &r, &m, &active, nullptr};
+    const ParticleView p = test::view_of_arrays(&x, &v, nullptr, &r, &m, &active, nullptr);
     const RowView row{nullptr, nullptr, 0, 1, 0};
     const WallHistoryView wall{nullptr, 1};
     ForceParams fp = force_params(prm);
@@ -99,13 +99,13 @@ TEST(HardCases, OverlapRatioSeesPairsAndWalls) {
     const Real radius[2] = {r, r}, mass[2] = {m, m};
     const uint8_t active[2] = {1, 1};
     const int32_t partner[1] = {1};
-    const ParticleView p{x, v, nullptr, radius, mass, active, nullptr};
+    const ParticleView p = test::view_of_arrays(x, v, nullptr, radius, mass, active, nullptr);
     EXPECT_NEAR((max_overlap_ratio<FeatureSet<false, false>>(prm.funnel, true, p, 0, RowView{partner, nullptr, 0, 1, 1})),
                 0.3, 1e-12);
     EXPECT_EQ((max_overlap_ratio<FeatureSet<false, false>>(prm.funnel, true, p, 0, RowView{partner, nullptr, 0, 1, 0})), 0)
         << "an unlisted pair is not a contact";
     const Vec3 low[1] = {{4e-3, 0, 0.8 * r}};  // 0.2 r into the floor
-    const ParticleView q{low, v, nullptr, radius, mass, active, nullptr};
+    const ParticleView q = test::view_of_arrays(low, v, nullptr, radius, mass, active, nullptr);
     EXPECT_NEAR((max_overlap_ratio<FeatureSet<false, false>>(prm.funnel, true, q, 0, RowView{nullptr, nullptr, 0, 1, 0})),
                 0.2, 1e-12);
 }
