@@ -74,8 +74,8 @@ private:
     SimParams m_params;
     SimState m_state;
     std::vector<Vec3> m_reference;  ///< positions at the last rebuild
-    HalfList m_half;      ///< the rows' pairs, each once (derived at each rebuild)
-    PairScratch m_pairs;  ///< compute_forces' scratch
+    HalfList m_half;                ///< the rows' pairs, each once (derived at each rebuild)
+    PairScratch m_pairs;            ///< compute_forces' scratch
     bool m_baffle_closed = true;
     double m_rebuild_seconds = 0;  ///< a profile (rebuild_seconds), not state
 };

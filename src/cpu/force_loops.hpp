@@ -52,7 +52,7 @@ template <class FS>
 HOPPER_FORCE_INLINE VerletParticle verlet_particle(ParticleStore& p, int64_t i) {
     constexpr bool kF = FS::kFriction;
     return {p.position[i], p.velocity[i], kF ? &p.omega[i] : nullptr, p.force[i], kF ? p.torque[i] : Vec3{},
-            p.mass[i],     p.radius[i]};
+            p.mass[i], p.radius[i]};
 }
 
 /// The second half kick of particle i from its stored force and torque.
@@ -151,8 +151,8 @@ void forces_in_lanes(const ForceLoop& L, ParticleStore& p, ContactRows& rows, co
 #pragma omp parallel
     {
         const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
-        const PairTargets to{rows.history.data(), half.mirror.data(), gets,           getting == n, p.force.data(),
-                             p.torque.data(),     n * t / threads,    n * (t + 1) / threads};
+        const PairTargets to{rows.history.data(), half.mirror.data(), gets, getting == n, p.force.data(),
+                             p.torque.data(), n * t / threads, n * (t + 1) / threads};
         // a particle with a pair in another block is kicked after every block's loop: that
         // block's thread reads its velocity and spin
         const auto between_blocks = [&](int64_t i) {
