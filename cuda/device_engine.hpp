@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cuda/device_buffer.hpp"
+#include "cuda/engine_buffers.hpp"
 #include "cuda/device_layout.hpp"
 #include "model/sim_params.hpp"
 #include "physics/particle_step.hpp"
@@ -107,7 +108,8 @@ public:
     void load_image(const Image& in);
 
 private:
-    /// fn(name, buffer) for every device buffer; the scratch space only `with_scratch`.
+    /// fn(name, buffer, role) for every device buffer (the particle fields kKept); the scratch
+    /// space only `with_scratch`.
     template <class Self, class Fn>
     static void visit_buffers(Self& self, bool with_scratch, Fn&& fn);
     DeviceView view();
@@ -144,22 +146,13 @@ private:
     /// Every field of the list (state/particle_fields.hpp), `width` planes of m_total values;
     /// those of FieldUse::kRotation only with friction. `active` holds a ParticleState.
     ParticleFields<DeviceBuffer> m_p;
-    DeviceBuffer<Vec3> m_ref;  ///< positions at the last rebuild
-    DeviceBuffer<int32_t> m_partner[2], m_count[2];
-    DeviceBuffer<Vec3> m_history[2];
-    DeviceBuffer<uint32_t> m_key, m_key_sorted;
-    DeviceBuffer<int32_t> m_idx, m_idx_sorted, m_cell_start, m_cell_end;
-    DeviceBuffer<int64_t> m_id, m_id_old;  ///< slot-local id at each position
-    std::vector<int64_t> m_id_order;       ///< 0 .. capacity-1 on the host (for reset_ids)
-    DeviceBuffer<unsigned char> m_scratch;  ///< for moving one field plane into cell order
-    DeviceBuffer<unsigned char> m_sort_temp;
+    /// The other buffers (engine_buffers.hpp).
+#define HOPPER_ENGINE_MEMBER(T, name, copies, role) Copies<DeviceBuffer<T>, copies> m_##name;
+    HOPPER_ENGINE_BUFFERS(HOPPER_ENGINE_MEMBER)
+#undef HOPPER_ENGINE_MEMBER
+    std::vector<int64_t> m_id_order;  ///< 0 .. capacity-1 on the host (for reset_ids)
     std::size_t m_sort_temp_bytes = 0;
     int m_key_bits = 32;
-    DeviceBuffer<SlotConfig> m_config;
-    DeviceBuffer<SlotStatus> m_status;
-    DeviceBuffer<SlotAccum> m_accum;
-    DeviceBuffer<Control> m_control;
-    DeviceBuffer<int64_t> m_layer_end;
 
     cudaGraph_t m_rebuild_graph = nullptr;
     cudaGraphExec_t m_rebuild_exec = nullptr;

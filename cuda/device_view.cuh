@@ -65,26 +65,27 @@ constexpr std::size_t kLargestField = largest_field();
 
 /// Plain pointers and sizes for the kernels (passed by value): a pointer per particle field,
 /// named as in the list (a field of width w is w planes of `total` values; `active` holds a
-/// ParticleState), and the engine's other buffers.
+/// ParticleState), and one per buffer of the engine's other list (engine_buffers.hpp).
 struct DeviceView : ParticleFields<DevicePtr> {
-    Vec3* ref;
-    int32_t* partner[2];
-    int32_t* count[2];
-    Vec3* history[2];
-    uint32_t *key, *key_sorted;
-    int32_t *idx, *idx_sorted, *cell_start, *cell_end;
-    int64_t *id, *id_old;  ///< slot-local particle id at each position (now / before the reorder)
-    SlotConfig* config;
-    SlotStatus* status;
-    SlotAccum* accum;
-    Control* control;
-    int64_t* layer_end;
+#define HOPPER_VIEW_POINTER(T, name, copies, role) Copies<T*, copies> name;
+    HOPPER_ENGINE_BUFFERS(HOPPER_VIEW_POINTER)
+#undef HOPPER_VIEW_POINTER
     int64_t n, total;
     int slots;
     CellGridSpec grid;
     ForceParams fp;
     Real skin;
 };
+
+/// A view pointer (or the two of a double buffer) at its engine buffer(s).
+template <class T>
+void point_at(T*& to, DeviceBuffer<T>& from) {
+    to = from.data();
+}
+template <class T, std::size_t N>
+void point_at(T* (&to)[N], DeviceBuffer<T> (&from)[N]) {
+    for (std::size_t k = 0; k < N; ++k) to[k] = from[k].data();
+}
 
 /// The physics' view of the engine's particles (physics/particle_view.hpp): every field of the
 /// list, and the slot-local ids (cell order is not id order).

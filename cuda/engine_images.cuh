@@ -7,55 +7,34 @@ namespace hopper::cuda {
 template <class FS>
 template <class Self, class Fn>
 void DeviceEngine<FS>::visit_buffers(Self& e, bool with_scratch, Fn&& fn) {
-    for_each_field([&](const FieldInfo& f, auto& buffer) { fn(f.name, buffer); }, e.m_p);
-    fn("ref", e.m_ref);
-    for (int k = 0; k < 2; ++k) {
-        const std::string b = std::to_string(k);
-        fn("partner" + b, e.m_partner[k]);
-        fn("count" + b, e.m_count[k]);
-        fn("history" + b, e.m_history[k]);
-    }
-    fn("key", e.m_key);
-    fn("idx", e.m_idx);
-    fn("cell_start", e.m_cell_start);
-    fn("cell_end", e.m_cell_end);
-    fn("id", e.m_id);
-    fn("config", e.m_config);
-    fn("status", e.m_status);
-    fn("accum", e.m_accum);
-    fn("control", e.m_control);
-    fn("layer_end", e.m_layer_end);
-    if (!with_scratch) return;
-    fn("key_sorted", e.m_key_sorted);
-    fn("idx_sorted", e.m_idx_sorted);
-    fn("id_old", e.m_id_old);
-    fn("sort_temp", e.m_sort_temp);
-    fn("scratch", e.m_scratch);
+    for_each_field([&](const FieldInfo& f, auto& buffer) { fn(f.name, buffer, BufferRole::kKept); }, e.m_p);
+    const auto visit = [&](const char* name, BufferRole role, auto& buffers) {
+        if (role == BufferRole::kScratch && !with_scratch) return;
+        if constexpr (std::is_array_v<std::remove_reference_t<decltype(buffers)>>) {
+            for (std::size_t k = 0; k < std::extent_v<std::remove_reference_t<decltype(buffers)>>; ++k)
+                fn(name + std::to_string(k), buffers[k], role);
+        } else {
+            fn(name, buffers, role);
+        }
+    };
+#define HOPPER_VISIT_BUFFER(T, name, copies, role) visit(#name, BufferRole::role, e.m_##name);
+    HOPPER_ENGINE_BUFFERS(HOPPER_VISIT_BUFFER)
+#undef HOPPER_VISIT_BUFFER
 }
 
 template <class FS>
 std::size_t DeviceEngine<FS>::device_bytes() const {
     std::size_t b = 0;
-    visit_buffers(*this, true, [&](const std::string&, const auto& buffer) { b += buffer.bytes(); });
+    visit_buffers(*this, true, [&](const std::string&, const auto& buffer, BufferRole) { b += buffer.bytes(); });
     return b;
 }
-
-namespace {
-/// Buffers a rebuild writes before it reads them: a saved engine need not keep them.
-bool rebuilt_each_time(const std::string& name) {
-    return name == "key" || name == "idx" || name == "cell_start" || name == "cell_end";
-}
-/// The two row buffers: only the current one is saved, and only its used entries.
-bool row_buffer(const std::string& name) {
-    return name.rfind("partner", 0) == 0 || name.rfind("count", 0) == 0 || name.rfind("history", 0) == 0;
-}
-}  // namespace
 
 template <class FS>
 void DeviceEngine<FS>::save_image(Image& out) {
     out.clear();
-    visit_buffers(*this, false, [&](const std::string& name, auto& buffer) {
-        if (rebuilt_each_time(name) || row_buffer(name)) return;
+    // the rows come after, their used entries only; a rebuild writes the rest before reading
+    visit_buffers(*this, false, [&](const std::string& name, auto& buffer, BufferRole role) {
+        if (role != BufferRole::kKept) return;
         std::vector<uint8_t> bytes(buffer.bytes());
         if (!bytes.empty())
             HOPPER_CUDA_CHECK(cudaMemcpyAsync(bytes.data(), buffer.data(), bytes.size(),
@@ -97,8 +76,9 @@ void DeviceEngine<FS>::load_image(const Image& in) {
         return *it->second;
     };
     std::memcpy(&m_exits_seen, find("host_exits_seen", sizeof m_exits_seen).data(), sizeof m_exits_seen);
-    visit_buffers(*this, false, [&](const std::string& name, auto& buffer) {
-        if (rebuilt_each_time(name) || row_buffer(name)) return;
+    // the rows come after, their used entries only; a rebuild writes the rest before reading
+    visit_buffers(*this, false, [&](const std::string& name, auto& buffer, BufferRole role) {
+        if (role != BufferRole::kKept) return;
         const uint8_t* bytes = find(name, buffer.bytes()).data();
         if (buffer.bytes() > 0)
             HOPPER_CUDA_CHECK(cudaMemcpyAsync(buffer.data(), bytes, buffer.bytes(),

@@ -94,25 +94,9 @@ DeviceView DeviceEngine<FS>::view() {
     DeviceView d{};
     for_each_field([](const FieldInfo&, auto*& to, auto& buffer) { to = buffer.data(); },
                    static_cast<ParticleFields<DevicePtr>&>(d), m_p);
-    d.ref = m_ref.data();
-    for (int b = 0; b < 2; ++b) {
-        d.partner[b] = m_partner[b].data();
-        d.count[b] = m_count[b].data();
-        d.history[b] = m_history[b].data();
-    }
-    d.key = m_key.data();
-    d.key_sorted = m_key_sorted.data();
-    d.idx = m_idx.data();
-    d.idx_sorted = m_idx_sorted.data();
-    d.cell_start = m_cell_start.data();
-    d.cell_end = m_cell_end.data();
-    d.id = m_id.data();
-    d.id_old = m_id_old.data();
-    d.config = m_config.data();
-    d.status = m_status.data();
-    d.accum = m_accum.data();
-    d.control = m_control.data();
-    d.layer_end = m_layer_end.data();
+#define HOPPER_VIEW_OF_BUFFER(T, name, copies, role) point_at(d.name, m_##name);
+    HOPPER_ENGINE_BUFFERS(HOPPER_VIEW_OF_BUFFER)
+#undef HOPPER_VIEW_OF_BUFFER
     d.n = m_n;
     d.total = m_total;
     d.slots = m_slots;

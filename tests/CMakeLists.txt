@@ -194,7 +194,8 @@ if(HOPPER_PYTHON)
   add_test(NAME tools_mixture_recovers_known_populations
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mixture.py
                    ${PROJECT_SOURCE_DIR}/tools/report ${CMAKE_CURRENT_BINARY_DIR}/tools_mixture)
-  set_tests_properties(tools_mixture_recovers_known_populations PROPERTIES LABELS tools)
+  # 3-5 minutes alone; the headroom is for a machine busy with other tests
+  set_tests_properties(tools_mixture_recovers_known_populations PROPERTIES LABELS tools TIMEOUT 1800)
   # every `<page>.md "<section>"` reference names a heading or bold title of that page
   add_test(NAME docs_section_references_resolve
            COMMAND ${HOPPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/section_references.py ${PROJECT_SOURCE_DIR})

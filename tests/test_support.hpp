@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "backends/backend_factory.hpp"
@@ -89,14 +90,9 @@ struct Engine {
 /// A view over a few particles' arrays (omega and id may be null).
 inline ParticleView view_of_arrays(const Vec3* x, const Vec3* v, const Vec3* omega, const Real* radius,
                                    const Real* mass, const uint8_t* active, const int64_t* id) {
-    ParticleView view;
-    view.position = x;
-    view.velocity = v;
-    view.omega = omega;
-    view.radius = radius;
-    view.mass = mass;
-    view.active = active;
-    view.id = id;
+    ParticleView view{};  // the fields not given (force, torque, exited, wall histories) stay null
+    std::tie(view.position, view.velocity, view.omega, view.radius, view.mass, view.active, view.id) =
+        std::make_tuple(x, v, omega, radius, mass, active, id);
     return view;
 }
 

@@ -118,21 +118,6 @@ def split_rows(rows):
     return rows[rows[:, 1] == 0, 0], rows[rows[:, 1] == 1, 0]
 
 
-def bootstrap(samples_per_config, statistic, n=1000, seed=0, level=0.95):
-    """Percentile confidence interval of statistic(list of resampled samples), resampling the
-    replicas of each configuration with replacement. Returns (low, high, values)."""
-    rng = np.random.default_rng(seed)
-    values = []
-    for _ in range(n):
-        resampled = [rng.choice(s, size=len(s), replace=True) for s in samples_per_config]
-        v = statistic(resampled)
-        if np.all(np.isfinite(v)):
-            values.append(v)
-    values = np.array(values)
-    q = (1 - level) / 2
-    return np.quantile(values, q, axis=0), np.quantile(values, 1 - q, axis=0), values
-
-
 def logistic(theta, theta_c, width):
     """Clogging probability falling from 1 to 0 around the critical angle theta_c."""
     return 1 / (1 + np.exp((np.asarray(theta, dtype=float) - theta_c) / width))

@@ -129,26 +129,31 @@ void restore_checkpoint(const RunOptions& o, const SceneDesc& scene, ReplicaRun&
                    ck.stage.counters.step, stage_name(ck.stage.stage));
 }
 
-/// One replica over several MPI ranks: slabs along the funnel axis (or the METIS map), the
-/// decomposed backend (CPU, or one GPU per rank); rank 0 writes the row and the progress line
-/// (from totals over the ranks).
-int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& features,
-                   const SimParams& params, BackendKind kind, const std::string& out,
-                   const std::string& checkpoint_path, const Comm& comm) {
+/// The backend of one replica: the plain one on a single rank; over several MPI ranks the
+/// decomposed one (CPU, or one GPU per rank) on slabs along the funnel axis or the METIS map.
+std::unique_ptr<Backend> replica_backend(const SceneDesc& scene, const Features& features,
+                                         const SimParams& params, BackendKind kind, const Comm& comm) {
+    if (comm.size() == 1) return make_backend(kind, features, params);
     if (scene.rough_floor)  // the halo exchange does not carry the glued state yet
         throw RunError(scene.path + ": funnel.floor: rough runs a replica on one rank; run it "
                        "without mpirun (a study over ranks gives each rank whole replicas)");
     OwnershipMap map = default_slab_map(params, comm.size());
     if (scene.decomposition_graph)
         map = make_graph_map(map.grid, std::vector<double>(map.grid.cells(), 1.0), comm.size());
-    ReplicaRun replica(scene,
-                       make_decomposed_backend(kind, features, params, comm, map,
-                                               static_cast<int>(scene.rebalance_every)),
-                       0, comm);
+    return make_decomposed_backend(kind, features, params, comm, map, static_cast<int>(scene.rebalance_every));
+}
+
+/// One replica, on one rank or over the ranks of `comm` (replica_backend). Rank 0 writes the
+/// row, the snapshots, the checkpoints and the progress line (from totals over the ranks);
+/// snapshots and checkpoints hold the whole scene in id order, gathered to rank 0, so the files
+/// do not depend on the rank count.
+int run_one(const RunOptions& o, const SceneDesc& scene, const Features& features, const SimParams& params,
+            BackendKind kind, const std::string& out, const std::string& checkpoint_path, const Comm& comm) {
+    const bool writer = comm.rank() == 0, ranks = comm.size() > 1;
+    ReplicaRun replica(scene, replica_backend(scene, features, params, kind, comm), 0, comm);
     DischargeCurve curve;
     // every rank reads the whole checkpoint; each keeps the particles it owns
-    restore_checkpoint(o, scene, replica, curve, /*report=*/comm.rank() == 0);
-    const bool writer = comm.rank() == 0;
+    restore_checkpoint(o, scene, replica, curve, /*report=*/writer);
     std::unique_ptr<ResultsFile> results;
     std::unique_ptr<SnapshotWriter> snapshots;
     if (writer) {
@@ -157,21 +162,21 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     }
     ProgressLine progress(scene, !o.quiet && writer);
     StageSnapshots stage_snapshots(o.stage_snapshots, o.final_snapshot);
-    RunHooks hooks;
-    // snapshots and checkpoints hold the whole scene in id order, gathered to rank 0: the
-    // files do not depend on the rank count
-    hooks.on_snapshot = [&](const StageState& s, const Backend& b) {
+    // the whole scene on rank 0 (one rank's store already is)
+    const auto whole_state = [&](const Backend& b) {
         SimState mine;
         b.store(mine);
-        const SimState all = gather_state(comm, mine);
+        return ranks ? gather_state(comm, mine) : mine;
+    };
+    RunHooks hooks;
+    hooks.on_snapshot = [&](const StageState& s, const Backend& b) {
+        const SimState all = whole_state(b);
         if (writer) snapshots->write(all.particles, s.counters.step, s.counters.step * scene.time_step);
         stage_snapshots.wrote(s.counters.step);
     };
     hooks.on_checkpoint = [&](const StageState& s, const Backend& b) {
         if (o.checkpoint_every <= 0 || s.counters.step % o.checkpoint_every != 0) return;
-        SimState mine;
-        b.store(mine);
-        const SimState all = gather_state(comm, mine);
+        const SimState all = whole_state(b);
         if (writer) write_checkpoint(checkpoint_path, scene, s, all, &curve);
     };
     hooks.on_check = [&](const StageState& s, const Observation& local) {
@@ -188,6 +193,7 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     try {
         r = replica.run(hooks);
     } catch (const UnstableRun&) {
+        // keep the evidence: the state at the moment of failure as a snapshot
         progress.finish();
         hooks.on_snapshot(replica.stage(), replica.backend());  // every rank stops at the same step
         if (writer) {
@@ -198,14 +204,29 @@ int run_decomposed(const RunOptions& o, const SceneDesc& scene, const Features& 
     }
     progress.finish();
     if (stage_snapshots.due_at_end(replica.stage())) hooks.on_snapshot(replica.stage(), replica.backend());
-    if (writer) {
-        results->append(r);
-        curve.write(results->handle());
-        print_row(r);
-        fmt::print("{} steps in {:.1f} s wall on {} ranks ({}); results in {}\n", r.steps,
-                   r.wall_seconds, comm.size(),
-                   scene.decomposition_graph ? "METIS map" : "slabs along the funnel axis", out);
-    }
+    if (!writer) return kExitOk;
+    results->append(r);
+    curve.write(results->handle());
+    if (r.reason == EndReason::Clogged)
+        fmt::print("avalanche size s = {} (clogged {:.4f} s after opening)\n", r.avalanche_size,
+                   r.clog_time);
+    else if (r.censored)
+        fmt::print("no clog: {} after {} particles out (censored)\n", end_reason_name(r.reason),
+                   r.avalanche_size);
+    else
+        fmt::print("stages done: {} particles in the funnel\n", r.particles_remaining);
+    const std::string where =
+        ranks ? fmt::format(" on {} ranks ({})", comm.size(),
+                            scene.decomposition_graph ? "METIS map" : "slabs along the funnel axis")
+              : "";
+    fmt::print("pour {:.4f} s, settle {:.4f} s{}, discharge {:.4f} s simulated; {} steps in "
+               "{:.1f} s wall{}; results in {}\n",
+               r.pour_time, r.settle_time, r.settled ? "" : " (settle time limit)",
+               r.discharge_time, r.steps, r.wall_seconds, where, out);
+    if (!o.quiet && !ranks)
+        fmt::print("where the wall time went ({} backend, {} thread{}):\n{}", replica.backend().name(),
+                   omp_get_max_threads(), omp_get_max_threads() == 1 ? "" : "s",
+                   describe_stage_profile(replica.profile()));
     return kExitOk;
 }
 
@@ -244,67 +265,7 @@ int run_command(const RunOptions& o) {
     if (kind == BackendKind::Cuda && comm.size() > 1) select_gpu_of_rank(comm.rank());
     if (o.replicas > 1 || o.first_replica > 0)
         return run_replicas(o, scene, features, kind, out, comm);
-    if (comm.size() > 1)
-        return run_decomposed(o, scene, features, params, kind, out, checkpoint_path, comm);
-    ReplicaRun replica(scene, make_backend(kind, features, params));
-    DischargeCurve curve;
-    restore_checkpoint(o, scene, replica, curve, /*report=*/true);
-    ResultsFile results(out, scene, features, /*reopen=*/!o.restart.empty());
-    SnapshotWriter snapshots(results);
-    ProgressLine progress(scene, !o.quiet);
-
-    StageSnapshots stage_snapshots(o.stage_snapshots, o.final_snapshot);
-    RunHooks hooks;
-    hooks.on_check = [&](const StageState& s, const Observation& obs) {
-        progress.update(s, obs);
-        curve.record(s, scene.time_step);
-        if (stage_snapshots.due_at_check(s)) hooks.on_snapshot(s, replica.backend());
-    };
-    hooks.on_snapshot = [&](const StageState& s, const Backend& b) {
-        SimState state;
-        b.store(state);
-        snapshots.write(state.particles, s.counters.step, s.counters.step * scene.time_step);
-        stage_snapshots.wrote(s.counters.step);
-    };
-    hooks.on_checkpoint = [&](const StageState& s, const Backend& b) {
-        if (o.checkpoint_every <= 0 || s.counters.step % o.checkpoint_every != 0) return;
-        SimState state;
-        b.store(state);
-        write_checkpoint(checkpoint_path, scene, s, state, &curve);
-    };
-    ReplicaResult r;
-    try {
-        r = replica.run(hooks);
-    } catch (const UnstableRun&) {
-        // keep the evidence: the state at the moment of failure as a snapshot
-        progress.finish();
-        hooks.on_snapshot(replica.stage(), replica.backend());
-        curve.write(results.handle());
-        fmt::print(stderr, "the failing state is snapshot {} in {}\n", replica.stage().counters.step, out);
-        throw;
-    }
-    progress.finish();
-    if (stage_snapshots.due_at_end(replica.stage())) hooks.on_snapshot(replica.stage(), replica.backend());
-    results.append(r);
-    curve.write(results.handle());
-
-    if (r.reason == EndReason::Clogged)
-        fmt::print("avalanche size s = {} (clogged {:.4f} s after opening)\n", r.avalanche_size,
-                   r.clog_time);
-    else if (r.censored)
-        fmt::print("no clog: {} after {} particles out (censored)\n", end_reason_name(r.reason),
-                   r.avalanche_size);
-    else
-        fmt::print("stages done: {} particles in the funnel\n", r.particles_remaining);
-    fmt::print("pour {:.4f} s, settle {:.4f} s{}, discharge {:.4f} s simulated; {} steps in "
-               "{:.1f} s wall; results in {}\n",
-               r.pour_time, r.settle_time, r.settled ? "" : " (settle time limit)",
-               r.discharge_time, r.steps, r.wall_seconds, out);
-    if (!o.quiet)
-        fmt::print("where the wall time went ({} backend, {} thread{}):\n{}", replica.backend().name(),
-                   omp_get_max_threads(), omp_get_max_threads() == 1 ? "" : "s",
-                   describe_stage_profile(replica.profile()));
-    return kExitOk;
+    return run_one(o, scene, features, params, kind, out, checkpoint_path, comm);
 }
 
 }  // namespace hopper
