@@ -35,14 +35,6 @@ __device__ void end_step(V& d, cudaGraphConditionalHandle handle, int use_handle
     }
 }
 
-/// Particle i as the kicks and drift see it: its position, velocity and spin at x, v and w (in
-/// the buffers, or copies in registers; w null without friction), its force, torque, mass and
-/// radius from the buffers.
-template <class FS, class V>
-__device__ HOPPER_FORCE_INLINE VerletParticle verlet_particle(const V& d, int64_t i, Vec3& x, Vec3& v, Vec3* w) {
-    return {x, v, w, d.force[i], FS::kFriction ? d.torque[i] : Vec3{}, d.mass[i], d.radius[i]};
-}
-
 /// First half kick and drift; pending particles whose batch has entered become active; exits
 /// below the orifice are counted per slot; the largest displacement since the last rebuild
 /// is reduced for the rebuild decision, which the last block takes (end_step). With kAfterStep the previous step's second half kick

@@ -47,12 +47,10 @@ HOPPER_FORCE_INLINE void pair_into_slot(const ForceParams& fp, const ParticleVie
     if (b_gets) *mirror = h;
 }
 
-/// Particle i of the store as the kicks and drift see it.
+/// Particle i of the store as the kicks and drift see it, in place.
 template <class FS>
 HOPPER_FORCE_INLINE VerletParticle verlet_particle(ParticleStore& p, int64_t i) {
-    constexpr bool kF = FS::kFriction;
-    return {p.position[i], p.velocity[i], kF ? &p.omega[i] : nullptr, p.force[i], kF ? p.torque[i] : Vec3{},
-            p.mass[i], p.radius[i]};
+    return verlet_particle<FS>(p, i, p.position[i], p.velocity[i], FS::kFriction ? &p.omega[i] : nullptr);
 }
 
 /// The second half kick of particle i from its stored force and torque.

@@ -30,6 +30,15 @@ struct VerletParticle {
     Real m, r;
 };
 
+/// Particle i of a backend's fields (a CPU store, the GPU's view: the names of the field list)
+/// as the kicks and drift see it: its position, velocity and spin at x, v and w (the fields
+/// themselves, or copies in registers; w null without friction), its force, torque, mass and
+/// radius read from the fields.
+template <class FS, class Fields>
+HOPPER_HD HOPPER_FORCE_INLINE VerletParticle verlet_particle(const Fields& p, int64_t i, Vec3& x, Vec3& v, Vec3* w) {
+    return {x, v, w, p.force[i], FS::kFriction ? p.torque[i] : Vec3{}, p.mass[i], p.radius[i]};
+}
+
 /// The outlet's planes (docs/model.md §7): a particle is counted out below exit_z, removed
 /// below removal_z.
 struct OutletPlanes {
