@@ -162,15 +162,20 @@ function(hopper_core_library name)
 endfunction()
 hopper_core_library(hopper_core)
 if(HOPPER_WITH_CUDA)
-  # The CUDA backend: its own object library, linked into hopper_core.
-  add_library(hopper_cuda OBJECT cuda/device_engine_double.cu cuda/device_engine_mixed.cu
-                                 cuda/device_engine_float.cu cuda/cuda_backend.cu
-                                 cuda/cuda_replica_pool.cu cuda/decomposed_cuda_backend.cu)
+  # The CUDA backend: its own object library, linked into hopper_core. nvcc compiles the
+  # kernels (.cu, one file per precision mode); the host compiler compiles the engine's host
+  # code and the backends (.cpp), which call the kernels through cuda/engine_kernels.hpp.
+  add_library(hopper_cuda OBJECT cuda/engine_kernels_double.cu cuda/engine_kernels_mixed.cu
+                                 cuda/engine_kernels_float.cu cuda/device_engine_double.cpp
+                                 cuda/device_engine_mixed.cpp cuda/device_engine_float.cpp
+                                 cuda/cuda_backend.cpp cuda/cuda_replica_pool.cpp
+                                 cuda/decomposed_cuda_backend.cpp)
   # the settings of every target that compiles the engine (also the field-table GPU test)
   function(hopper_cuda_settings name)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
     target_compile_definitions(${name} PRIVATE HOPPER_WITH_CUDA
                                HOPPER_FORCES_MIN_BLOCKS=${HOPPER_CUDA_FORCES_MIN_BLOCKS})
+    target_link_libraries(${name} PRIVATE CUDA::cudart)
     set_target_properties(${name} PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
     if(NOT HOPPER_CUDA_FMAD)
       target_compile_options(${name} PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)

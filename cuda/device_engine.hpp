@@ -21,7 +21,7 @@
 
 namespace hopper::cuda {
 
-struct DeviceView;  ///< the kernels' plain-pointer view of an engine (device_engine_impl.cuh)
+struct DeviceView;  ///< the kernels' plain-pointer view of an engine (cuda/device_view.hpp)
 
 /// Particles of R replica slots on one GPU, advanced together with the shared physics headers
 /// (docs/architecture.md "Backend and replica pool interfaces"). Slot s holds the particles of one replica at indices
@@ -117,8 +117,6 @@ private:
     void launch_forces(const DeviceView& d);
     /// Slot `slot`'s id array back to id order (particles are uploaded by id).
     void reset_ids(int slot);
-    template <class T>
-    void reorder(T* field);
     /// The slot's particle fields in id order (planes of capacity values), and back.
     ParticleFields<HostArray> download_fields(int slot);
     void upload_fields(int slot, const ParticleFields<HostArray>& host);

@@ -1,5 +1,5 @@
-// The engine's variants of precision mode 'float' (one file per mode, so they compile in parallel).
-#include "cuda/device_engine_impl.cuh"
+// The engine's host code for precision mode 'float' (one file per mode, as its kernels).
+#include "cuda/device_engine_impl.hpp"
 
 namespace hopper::cuda {
 HOPPER_INSTANTIATE_ENGINES(Precision::Float)

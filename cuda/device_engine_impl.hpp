@@ -1,10 +1,11 @@
 #pragma once
-// The DeviceEngine, included by one device_engine_<precision>.cu per precision mode, which
-// instantiates that mode's feature sets (HOPPER_INSTANTIATE_ENGINES).
-#include "cuda/engine_graphs.cuh"
-#include "cuda/engine_images.cuh"
-#include "cuda/engine_setup.cuh"
-#include "cuda/engine_slots.cuh"
+// The DeviceEngine's host code, included by one device_engine_<precision>.cpp per precision
+// mode, which instantiates that mode's feature sets (HOPPER_INSTANTIATE_ENGINES); their kernels
+// are instantiated beside them in engine_kernels_<precision>.cu.
+#include "cuda/engine_graphs.hpp"
+#include "cuda/engine_images.hpp"
+#include "cuda/engine_setup.hpp"
+#include "cuda/engine_slots.hpp"
 
 #define HOPPER_INSTANTIATE_ENGINES(P)                          \
     template class DeviceEngine<FeatureSet<true, true, P>>;   \

@@ -1,48 +1,25 @@
 #pragma once
-// The DeviceEngine's stepping: the rebuild and the chunks of steps captured as CUDA graphs.
-#include "cuda/check_kernels.cuh"
-#include "cuda/rebuild_kernels.cuh"
-#include "cuda/step_kernels.cuh"
+// The DeviceEngine's stepping: the rebuild and the chunks of steps captured as CUDA graphs
+// (host code; the kernels behind cuda/engine_kernels.hpp).
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "core/error.hpp"
+#include "cuda/device_view.hpp"
+#include "cuda/engine_kernels.hpp"
 
 namespace hopper::cuda {
 
-// ---- the rebuild, captured once --------------------------------------------------------------
+namespace {
+constexpr int64_t kMaxChunk = 250;  ///< steps captured in one graph at most
+}  // namespace
 
-/// Moves one per-particle field into the sorted order (through a scratch buffer, so the graph's
-/// pointers stay fixed).
-template <class FS>
-template <class T>
-void DeviceEngine<FS>::reorder(T* field) {
-    const std::size_t n = static_cast<std::size_t>(m_total);
-    T* scratch = reinterpret_cast<T*>(m_scratch.data());
-    kernels::gather<<<blocks_for(m_total), kBlock, 0, m_stream>>>(field, scratch, m_idx_sorted.data(),
-                                                                  m_total);
-    HOPPER_CUDA_CHECK(cudaMemcpyAsync(field, scratch, n * sizeof(T), cudaMemcpyDeviceToDevice, m_stream));
-}
+// ---- the rebuild, captured once --------------------------------------------------------------
 
 template <class FS>
 void DeviceEngine<FS>::launch_rebuild_kernels() {
-    const DeviceView d = view();
-    const int g = blocks_for(m_total);
-    const std::size_t P = static_cast<std::size_t>(m_total);
-    kernels::cell_keys<<<g, kBlock, 0, m_stream>>>(d);
-    HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
-        m_sort_temp.data(), m_sort_temp_bytes, m_key.data(), m_key_sorted.data(), m_idx.data(),
-        m_idx_sorted.data(), static_cast<int>(m_total), 0, m_key_bits, m_stream));
-    // the particles move into cell order (each slot stays in its own range); the old rows stay
-    // where they were and are read through the old positions and old ids
-    HOPPER_CUDA_CHECK(cudaMemcpyAsync(m_id_old.data(), m_id.data(), P * sizeof(int64_t),
-                                      cudaMemcpyDeviceToDevice, m_stream));
-    kernels::gather<<<g, kBlock, 0, m_stream>>>(m_id_old.data(), m_id.data(), m_idx_sorted.data(), m_total);
-    for_each_field([&](const FieldInfo& f, auto& buffer) {
-        if (!f.present(FS::kFriction)) return;
-        for (int s = 0; s < f.width; ++s) reorder(buffer.data() + s * P);
-    }, m_p);
-    m_cell_start.fill_zero(m_cell_start.size(), 0, m_stream);
-    m_cell_end.fill_zero(m_cell_end.size(), 0, m_stream);
-    kernels::cell_bounds<<<g, kBlock, 0, m_stream>>>(d);
-    kernels::build_rows<FS><<<g, kBlock, 0, m_stream>>>(d);
-    kernels::finish_rebuild<<<1, 1, 0, m_stream>>>(d);
+    EngineKernels<FS>::rebuild(view(), m_sort_temp_bytes, m_key_bits, m_stream);
 }
 
 /// Ends a failed capture and clears its error, so the engine can go on without graphs.
@@ -83,20 +60,12 @@ void DeviceEngine<FS>::rebuild_now() {
 
 template <class FS>
 void DeviceEngine<FS>::launch_check_kernels() {
-    const DeviceView d = view();
-    kernels::observe<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d);
-    kernels::stage_check<<<blocks_for(m_slots), kBlock, 0, m_stream>>>(d);
-    if constexpr (FS::kFriction) kernels::drop_baffle_histories<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d, -1);
+    EngineKernels<FS>::checks(view(), m_stream);
 }
 
 template <class FS>
 void DeviceEngine<FS>::launch_forces(const DeviceView& d) {
-    const int g = blocks_for(m_total * m_lanes);
-    switch (m_lanes) {
-        case 1: kernels::forces<FS, 1><<<g, kBlock, 0, m_stream>>>(d); break;
-        case 4: kernels::forces<FS, 4><<<g, kBlock, 0, m_stream>>>(d); break;
-        default: kernels::forces<FS, 8><<<g, kBlock, 0, m_stream>>>(d); break;
-    }
+    EngineKernels<FS>::forces(d, m_lanes, m_stream);
 }
 
 /// One graph: `steps` steps, each with its rebuild as a conditional node, then (with
@@ -108,7 +77,6 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
     if (!m_rebuild_graph) capture_rebuild();
     if (!m_rebuild_graph) return nullptr;
     const DeviceView d = view();
-    const int g = blocks_for(m_total);
     cudaGraph_t graph;
     HOPPER_CUDA_CHECK(cudaGraphCreate(&graph, 0));
     try {
@@ -118,8 +86,7 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
             // the second half kick of step s-1 is fused into the first of step s
             cudaGraphConditionalHandle handle;
             HOPPER_CUDA_CHECK(cudaGraphConditionalHandleCreate(&handle, graph, 0, cudaGraphCondAssignDefault));
-            if (s == 0) kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d, handle, 1);
-            else kernels::kick_drift<FS, true><<<g, kBlock, 0, m_stream>>>(d, handle, 1);
+            EngineKernels<FS>::kick_drift(d, s != 0, handle, 1, m_stream);
             // the rebuild, run only when the step's end set the condition
             cudaStreamCaptureStatus status;
             const cudaGraphNode_t* deps = nullptr;
@@ -140,7 +107,7 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
                                                                   cudaStreamSetCaptureDependencies));
             launch_forces(d);
         }
-        kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
+        EngineKernels<FS>::kick(d, m_stream);
         if (checks) launch_check_kernels();
         HOPPER_CUDA_CHECK(cudaStreamEndCapture(m_stream, &graph));
         HOPPER_CUDA_LAUNCHED();
@@ -160,9 +127,8 @@ cudaGraphExec_t DeviceEngine<FS>::chunk_graph(int64_t steps, bool checks) {
 template <class FS>
 void DeviceEngine<FS>::run_direct(int64_t steps, bool checks) {
     const DeviceView d = view();
-    const int g = blocks_for(m_total);
     for (int64_t s = 0; s < steps; ++s) {
-        kernels::kick_drift<FS, false><<<g, kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
+        EngineKernels<FS>::kick_drift(d, false, cudaGraphConditionalHandle{}, 0, m_stream);
         HOPPER_CUDA_LAUNCHED();
         Control k;
         m_control.download(&k, 1, 0, m_stream);
@@ -170,7 +136,7 @@ void DeviceEngine<FS>::run_direct(int64_t steps, bool checks) {
         if (k.rebuild) rebuild_now();
         launch_forces(d);
         HOPPER_CUDA_LAUNCHED();
-        kernels::kick<FS><<<g, kBlock, 0, m_stream>>>(d);
+        EngineKernels<FS>::kick(d, m_stream);
         HOPPER_CUDA_LAUNCHED();
     }
     if (checks) {

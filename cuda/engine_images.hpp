@@ -1,6 +1,15 @@
 #pragma once
-// The DeviceEngine as named bytes: its buffers listed once, the pool image saved and loaded.
-#include "cuda/device_view.cuh"
+// The DeviceEngine as named bytes: its buffers listed once, the pool image saved and loaded
+// (host code).
+#include <cstring>
+#include <map>
+#include <string>
+#include <type_traits>
+
+#include "core/bytes.hpp"
+#include "core/error.hpp"
+#include "cuda/device_engine.hpp"
+#include "state/padded_rows.hpp"
 
 namespace hopper::cuda {
 

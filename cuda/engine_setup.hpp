@@ -1,8 +1,34 @@
 #pragma once
-// The DeviceEngine's buffers, its view for the kernels and its per-slot settings.
-#include "cuda/device_view.cuh"
+// The DeviceEngine's buffers, its view for the kernels and its per-slot settings (host code).
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <numeric>
+#include <string>
+
+#include "core/error.hpp"
+#include "cuda/device_view.hpp"
+#include "cuda/engine_kernels.hpp"
 
 namespace hopper::cuda {
+
+namespace {
+/// Lanes per particle in the force kernel: a small pool has too few particles to hide the
+/// latency of its loads, so it spreads each row over several lanes; a large one is bound by
+/// bytes and takes one lane per particle. HOPPER_CUDA_LANES (1, 4 or 8) overrides (benchmarks).
+int lanes_per_particle(int64_t particles) {
+    if (const char* env = std::getenv("HOPPER_CUDA_LANES")) {
+        const std::string v = env;
+        if (v == "1" || v == "4" || v == "8") return std::stoi(v);
+        throw RunError("HOPPER_CUDA_LANES must be 1, 4 or 8, not '" + v + "'");
+    }
+    // measured on an H100 (bench/results/cuda.md): 8 lanes win at 5,000 particles, 1 lane at
+    // 40,000; spread the lanes while they stay within about 100,000 threads
+    for (const int lanes : {8, 4})
+        if (lanes * particles <= 100000) return lanes;
+    return 1;
+}
+}  // namespace
 
 template <class FS>
 DeviceEngine<FS>::DeviceEngine(const SimParams& shared, int slots, int64_t check_every)
@@ -55,9 +81,7 @@ DeviceEngine<FS>::DeviceEngine(const SimParams& shared, int slots, int64_t check
     for (int s = 0; s < slots; ++s) reset_ids(s);
     m_cell_start.resize(keys);
     m_cell_end.resize(keys);
-    HOPPER_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
-        nullptr, m_sort_temp_bytes, m_key.data(), m_key_sorted.data(), m_idx.data(),
-        m_idx_sorted.data(), static_cast<int>(P), 0, m_key_bits, m_stream));
+    m_sort_temp_bytes = EngineKernels<FS>::sort_temp_bytes(view(), m_key_bits, m_stream);
     m_sort_temp.resize(std::max<std::size_t>(m_sort_temp_bytes, 1));
     m_config.resize(slots);
     m_status.resize(slots);

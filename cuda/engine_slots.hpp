@@ -1,9 +1,14 @@
 #pragma once
 // The DeviceEngine's slots: a decomposition's half steps, host-driven slots loaded and stored,
-// device-driven replicas started.
-#include "cuda/check_kernels.cuh"
-#include "cuda/halo_kernels.cuh"
-#include "cuda/step_kernels.cuh"
+// device-driven replicas started (host code; the kernels behind cuda/engine_kernels.hpp).
+#include <algorithm>
+#include <cstddef>
+#include <string>
+
+#include "core/bytes.hpp"
+#include "core/error.hpp"
+#include "cuda/device_view.hpp"
+#include "cuda/engine_kernels.hpp"
 
 namespace hopper::cuda {
 
@@ -12,7 +17,7 @@ namespace hopper::cuda {
 template <class FS>
 FirstHalfStep DeviceEngine<FS>::first_half_step() {
     const DeviceView d = view();
-    kernels::kick_drift<FS, false><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d, cudaGraphConditionalHandle{}, 0);
+    EngineKernels<FS>::kick_drift(d, false, cudaGraphConditionalHandle{}, 0, m_stream);
     HOPPER_CUDA_LAUNCHED();
     Control k;
     m_control.download(&k, 1, 0, m_stream);
@@ -26,21 +31,21 @@ template <class FS>
 void DeviceEngine<FS>::second_half_step() {
     const DeviceView d = view();
     launch_forces(d);
-    kernels::kick<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(d);
+    EngineKernels<FS>::kick(d, m_stream);
     HOPPER_CUDA_LAUNCHED();
 }
 
 template <class FS>
 void DeviceEngine<FS>::pack_ghosts(const int32_t* idx, int64_t count, Update* out) {
     if (count == 0) return;
-    kernels::pack_ghosts<FS><<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, out);
+    EngineKernels<FS>::pack_ghosts(view(), idx, count, out, m_stream);
     HOPPER_CUDA_LAUNCHED();
 }
 
 template <class FS>
 void DeviceEngine<FS>::unpack_ghosts(const int32_t* idx, int64_t count, const Update* in) {
     if (count == 0) return;
-    kernels::unpack_ghosts<FS><<<blocks_for(count), kBlock, 0, m_stream>>>(view(), idx, count, in);
+    EngineKernels<FS>::unpack_ghosts(view(), idx, count, in, m_stream);
     HOPPER_CUDA_LAUNCHED();
 }
 
@@ -210,7 +215,7 @@ template <class FS>
 void DeviceEngine<FS>::set_baffle(int slot, bool closed) {
     patch_status(slot, offsetof(SlotStatus, stage) + offsetof(StageState, baffle_closed), closed);
     if (!closed && FS::kFriction) {
-        kernels::drop_baffle_histories<FS><<<blocks_for(m_total), kBlock, 0, m_stream>>>(view(), slot);
+        EngineKernels<FS>::drop_baffle_histories(view(), slot, m_stream);
         HOPPER_CUDA_LAUNCHED();
         synchronize();
     }

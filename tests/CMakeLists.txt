@@ -99,9 +99,10 @@ if(HOPPER_WITH_MPI)
 endif()
 if(HOPPER_GPU_TESTS)
   add_executable(field_table_gpu_tests field_table/test_field_table_gpu.cpp
-                                       field_table/tagged_engine.cu)
+                                       field_table/tagged_engine.cpp
+                                       field_table/tagged_engine_kernels.cu)
   hopper_cuda_settings(field_table_gpu_tests)
-  target_link_libraries(field_table_gpu_tests PRIVATE hopper_tagged_test_support CUDA::cudart)
+  target_link_libraries(field_table_gpu_tests PRIVATE hopper_tagged_test_support)
   gtest_discover_tests(field_table_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -31,7 +31,7 @@ namespace hopper {
 ///
 /// `Local` steps the local state: the CPU's loops work on it in place
 /// (src/cpu/decomposed_cpu_backend.cpp); the GPU's copy lives on the device between rebuilds
-/// (cuda/decomposed_cuda_backend.cu). It provides: upload (after each rebuild), first_half
+/// (cuda/decomposed_cuda_backend.cpp). It provides: upload (after each rebuild), first_half
 /// (kick and drift of the owned particles), pack / unpack (ghost refreshes for one rank),
 /// second_half (forces and the second kick), owned_state (the owned particles with their
 /// rows, ghost partners kept by id with partner index -1), observe and set_baffle.
