@@ -13,11 +13,25 @@ namespace hopper {
 
 namespace {
 
-/// A configuration's replicas so far: how many, their mean wall time, the censored share.
+/// A configuration's replicas so far: how many, the censored ones, their wall and discharge
+/// times summed.
 struct Measured {
     int64_t rows = 0, censored = 0;
-    double wall = 0;
+    double wall = 0, discharge = 0;
 };
+
+/// Where a configuration's rows sit between the model's two cases: 0 when their mean discharge
+/// lasts as long as a start-up clog's, 1 when it lasts to the time limit. The simulated time is
+/// the rows' own and holds on any machine; their wall time does not (another machine, another
+/// backend, a GPU pool's slot time, cores shared with other work), so the plan prices the rows'
+/// discharge at this CPU's measured rate instead.
+double flow_share(const ReplicaCost& cost, double mean_discharge) {
+    double clog = 0;
+    for (const StageCost& s : cost.stages)
+        if (s.stage == "discharge") clog = s.seconds;
+    if (cost.flow.seconds <= clog) return 0;
+    return std::clamp((mean_discharge - clog) / (cost.flow.seconds - clog), 0.0, 1.0);
+}
 
 }  // namespace
 
@@ -30,6 +44,7 @@ std::string describe_study_cost(const StudyDesc& st, const std::vector<ReplicaRe
         ++m.rows;
         m.censored += r.censored;
         m.wall += r.wall_seconds;
+        m.discharge += r.discharge_time;
     }
     std::map<std::string, int> pack_users;
     for (const StudyConfiguration& c : st.configurations)
@@ -67,16 +82,20 @@ std::string describe_study_cost(const StudyDesc& st, const std::vector<ReplicaRe
         double clog = cost.clog_wall_seconds(), flow = cost.flow_wall_seconds();
         std::string so_far = "-";
         double lo = clog, hi = flow;
+        double gpu_lo = cost.particle_steps(false) / card_rate, gpu_hi = cost.particle_steps(true) / card_rate;
         if (m.rows > 0) {
-            so_far = fmt::format("{} row{}, {:.0f} s each, {:.0f} % flows", m.rows, m.rows == 1 ? "" : "s", m.wall / m.rows,
-                                 100.0 * m.censored / m.rows);
-            lo = hi = m.wall / m.rows;
+            const double f = flow_share(cost, m.discharge / m.rows);
+            so_far = fmt::format("{} row{}, {:.0f} % flows, {:.2f} s of discharge each ({:.0f} s wall as run)", m.rows,
+                                 m.rows == 1 ? "" : "s", 100.0 * m.censored / m.rows, m.discharge / m.rows,
+                                 m.wall / m.rows);
+            lo = hi = (1 - f) * clog + f * flow;
+            gpu_lo = gpu_hi = (1 - f) * gpu_lo + f * gpu_hi;
         }
         low += left * lo;
         high += left * hi;
         left_total += left;
-        gpu_low += left * cost.particle_steps(false) / card_rate;
-        gpu_high += left * cost.particle_steps(true) / card_rate;
+        gpu_low += left * gpu_lo;
+        gpu_high += left * gpu_hi;
         out += fmt::format("| {} {} | {:.0f} | {:.0f} s / {:.0f} s{} | {} | {} |\n", c.index, c.label, left, clog,
                            flow, users > 1 ? fmt::format(" (pack shared by {})", users) : "", so_far,
                            lo == hi ? fmt::format("{:.2f} h", left * lo / 3600)
@@ -88,7 +107,7 @@ std::string describe_study_cost(const StudyDesc& st, const std::vector<ReplicaRe
                        high > 0 ? 3600 * left_total / high : 0.0, low > 0 ? 3600 * left_total / low : 0.0,
                        gpu_low / 3600, gpu_high / 3600, known_card_rates().front().card);
     out += "(a range runs from every replica clogging at start-up to every one flowing to the time "
-           "limit; measured rows give their own mean)\n";
+           "limit; where rows exist, their mean discharge time places the rest between the two)\n";
     return out;
 }
 

@@ -94,3 +94,24 @@ with h5py.File("accepted.h5", "r") as f:
 out = run("study", study, "--shard", "1/3", "--out", "other_build.h5", "--quiet", ok=False)
 assert "was written by hopper 0.1.0" in out, out
 print("duplicates, gaps, another study and another build: refused or reported as they must be")
+
+# the plan prices the rows left at this CPU's rate: the rows already there place them between
+# a start-up clog and a flow by their simulated discharge, so their wall time (another machine,
+# a GPU pool's slot, shared cores) does not move it
+def expected_hours(plan):
+    return [float(line.split("|")[5].split()[0]) for line in plan.splitlines()
+            if line.startswith("| 0 ") or line.startswith("| 1 ")]
+
+
+shutil.copy("partial.h5", "slow.h5")
+with h5py.File("slow.h5", "r+") as f:
+    r = f["results"][...]
+    r["wall_seconds"] *= 1000
+    f["results"][...] = r
+fast = run("study", study, "--out", "partial.h5", "--plan", "--threads", "1")
+slow = run("study", study, "--out", "slow.h5", "--plan", "--threads", "1")
+assert "1 replicas left" not in fast and "2 replicas left" in fast, fast
+# the step is timed anew by each plan: equal within that timing, where the rows' wall would give 1000 x
+assert len(expected_hours(fast)) == 2, fast
+assert all(b <= 1.5 * a + 0.02 for a, b in zip(expected_hours(fast), expected_hours(slow))), (fast, slow)
+print("the plan of a partial study does not depend on the wall time its rows took")
