@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
+#include <thread>
 
 #include "model/features.hpp"
 #include "model/sim_params.hpp"
@@ -114,13 +116,18 @@ std::vector<StageCost> expected_stages(const SceneDesc& s, StageCost& flow) {
     return out;
 }
 
-ReplicaCost estimate_replica_cost(const SceneDesc& scene, int threads) {
+ReplicaCost replica_cost(const SceneDesc& scene, int threads, double step_seconds) {
     ReplicaCost c;
     c.stages = expected_stages(scene, c.flow);
-    c.threads = threads > 0 ? threads : omp_get_max_threads();
+    c.threads = threads;
     c.particles = scene.count;
+    c.step_seconds = step_seconds;
+    return c;
+}
+
+double measure_step_seconds(const SceneDesc& scene, int threads) {
     const int before = omp_get_max_threads();
-    omp_set_num_threads(c.threads);
+    omp_set_num_threads(threads);
     auto backend = make_cpu_backend(derive_features(scene), make_sim_params(scene));
     SimState lattice = contact_lattice(scene);
     backend->load(lattice);
@@ -136,8 +143,12 @@ ReplicaCost estimate_replica_cost(const SceneDesc& scene, int threads) {
         elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     omp_set_num_threads(before);
-    c.step_seconds = elapsed / steps * scene.count / std::max<double>(lattice.particles.size(), 1);
-    return c;
+    return elapsed / steps * scene.count / std::max<double>(lattice.particles.size(), 1);
+}
+
+ReplicaCost estimate_replica_cost(const SceneDesc& scene, int threads) {
+    threads = threads > 0 ? threads : omp_get_max_threads();
+    return replica_cost(scene, threads, measure_step_seconds(scene, threads));
 }
 
 double ReplicaCost::wall_seconds(const StageCost& s) const {
@@ -172,10 +183,21 @@ const std::vector<KnownCardRate>& known_card_rates() {
     return rates;
 }
 
+std::string shared_cpu_note(int threads) {
+    double load = 0;
+    const unsigned cores = std::thread::hardware_concurrency();
+    if (cores == 0 || getloadavg(&load, 1) != 1 || load <= cores - threads + 0.75) return "";
+    return fmt::format("note: the load average is {:.1f} on {} cores: other work shares this CPU, so the "
+                       "step was timed slower than on free cores (OpenMP threads that wait for a core "
+                       "lose most, a study beside others runs best on --threads 1)\n",
+                       load, cores);
+}
+
 std::string describe_replica_cost(const ReplicaCost& c) {
     std::string out = fmt::format(
         "cost of one replica (this CPU, {} thread{}: a step of all {} grains measured at {:.3f} ms)\n",
         c.threads, c.threads == 1 ? "" : "s", c.particles, 1e3 * c.step_seconds);
+    out += shared_cpu_note(c.threads);
     auto line = [&](const StageCost& s) {
         out += fmt::format("  {:<10}{:>8.3f} s {:>10.0f} steps {:>8.1f} s wall   {}\n", s.stage, s.seconds,
                            s.steps, c.wall_seconds(s), s.basis);

@@ -56,8 +56,16 @@ constexpr double kStartupClogSeconds = 0.1;
 
 /// The model's stage times (no measurement).
 std::vector<StageCost> expected_stages(const SceneDesc& scene, StageCost& flow);
-/// Measures a step on this CPU (about a second) and fills the cost.
+/// The model's stages priced at `step_seconds` a step on `threads` threads.
+ReplicaCost replica_cost(const SceneDesc& scene, int threads, double step_seconds);
+/// A step of all the scene's grains on this CPU at `threads` threads, timed (about a second).
+double measure_step_seconds(const SceneDesc& scene, int threads);
+/// Measures a step on this CPU and prices the model's stages with it (0 threads: OpenMP's).
 ReplicaCost estimate_replica_cost(const SceneDesc& scene, int threads);
+
+/// A line saying that other work loads this CPU (the 1-minute load average above its free
+/// cores for `threads` threads), or nothing: a step timed then is slower than on free cores.
+std::string shared_cpu_note(int threads);
 
 /// A card whose replica-pool rate was measured (bench/results/cuda.md).
 struct KnownCardRate {

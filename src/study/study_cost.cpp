@@ -61,19 +61,12 @@ std::string describe_study_cost(const StudyDesc& st, const std::vector<ReplicaRe
     for (const StudyConfiguration& c : st.configurations) {
         const Measured m = measured.count(c.index) ? measured.at(c.index) : Measured{};
         const double left = std::max<int64_t>(per_configuration - m.rows, 0);
-        ReplicaCost cost;
         const SharedParams shared = shared_params(c.scene);
-        const auto known = std::find_if(step_seconds.begin(), step_seconds.end(),
-                                        [&](const auto& k) { return k.first == shared; });
-        if (known == step_seconds.end()) {
-            cost = estimate_replica_cost(c.scene, threads);
-            step_seconds.emplace_back(shared, cost.step_seconds);
-        } else {
-            cost.stages = expected_stages(c.scene, cost.flow);
-            cost.threads = threads;
-            cost.particles = c.scene.count;
-            cost.step_seconds = known->second;
-        }
+        auto known = std::find_if(step_seconds.begin(), step_seconds.end(),
+                                  [&](const auto& k) { return k.first == shared; });
+        if (known == step_seconds.end())
+            known = step_seconds.insert(known, {shared, measure_step_seconds(c.scene, threads)});
+        ReplicaCost cost = replica_cost(c.scene, threads, known->second);
         // a shared pack's pour and settle, paid once for all the configurations that open it
         const int users = pack_users.count(c.pack_key) ? std::max(pack_users[c.pack_key], 1) : 1;
         if (users > 1)
@@ -106,6 +99,7 @@ std::string describe_study_cost(const StudyDesc& st, const std::vector<ReplicaRe
                        left_total, low / 3600, high / 3600, low * threads / 3600, high * threads / 3600,
                        high > 0 ? 3600 * left_total / high : 0.0, low > 0 ? 3600 * left_total / low : 0.0,
                        gpu_low / 3600, gpu_high / 3600, known_card_rates().front().card);
+    out += shared_cpu_note(threads);
     out += "(a range runs from every replica clogging at start-up to every one flowing to the time "
            "limit; where rows exist, their mean discharge time places the rest between the two)\n";
     return out;
