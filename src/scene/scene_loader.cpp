@@ -277,13 +277,18 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
     }
 
     YamlSection pour = top.section("pour");
-    const std::string mode = pour.text("mode", "layers");
-    s.pour_mode = pour.choice<PourMode>("mode", "layers",
-                                        {{"layers", PourMode::Layers},
-                                         {"lattice", PourMode::Lattice},
-                                         {"given", PourMode::Given},
-                                         {"file", PourMode::Given}},
-                                        "a pour mode");
+    // 'file' is a given list read from a pack file
+    struct PourSource {
+        PourMode mode;
+        bool from_file;
+    };
+    const PourSource source = pour.choice<PourSource>("mode", "layers",
+                                                      {{"layers", {PourMode::Layers, false}},
+                                                       {"lattice", {PourMode::Lattice, false}},
+                                                       {"given", {PourMode::Given, false}},
+                                                       {"file", {PourMode::Given, true}}},
+                                                      "a pour mode");
+    s.pour_mode = source.mode;
     s.pour_height = pour.length("height", 40 * s.diameter);
     s.pour_speed = pour.number("speed", s.pour_speed);
     s.pour_speed_spread = pour.number("speed_spread", s.pour_speed_spread);
@@ -296,7 +301,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& path) {
         s.overlap_tolerance = pour.length("overlap_tolerance", 1e-3 * s.diameter);
         require(s.overlap_tolerance >= 0 && s.overlap_tolerance < 0.1 * s.diameter, pour, "overlap_tolerance",
                 "must lie in [0, 0.1 d): how far given particles may overlap each other and the walls");
-        if (mode == "file") read_pack_particles(pour, s);
+        if (source.from_file) read_pack_particles(pour, s);
         else read_given_particles(pour, s);
     }
     pour.reject_unknown_keys();
