@@ -94,3 +94,24 @@ assert not seeds[0] & seeds[1], seeds
 r = subprocess.run([pour, run, os.path.join(work, "pour_0"), "--seed", "0"], capture_output=True, text=True)
 assert r.returncode != 0 and "a seed is 1 or more" in r.stderr, r.stderr
 print("liggghts_pour: the scene's time step and count, prime seeds > 10000, another set per pack")
+
+# the discharge deck stops once hopper's clog rule holds; tools/dump_discharge then gives the
+# verdict of a run to the time limit (run here where LIGGGHTS is installed, bench/peers)
+if shutil.which("liggghts"):
+    full = os.path.join(work, "liggghts_full")
+    subprocess.run([tool, run, full, "--to-limit"], check=True, capture_output=True)
+    verdicts, frames = [], []
+    for d in (out, full):
+        subprocess.run(["liggghts", "-in", "in.discharge"], cwd=d, check=True, capture_output=True)
+        csv_path = os.path.join(d, "row.csv")
+        subprocess.run([os.path.join(os.path.dirname(tool), "dump_discharge"), d, "--csv", csv_path], check=True,
+                       capture_output=True)
+        row = open(csv_path).read().splitlines()[1].split(",")
+        verdicts.append(row[1:4])  # avalanche_size, clog_time, censored
+        frames.append(open(os.path.join(d, "dump.discharge")).read().count("ITEM: TIMESTEP"))
+    assert verdicts[0] == verdicts[1] and verdicts[0][2] == "0", verdicts
+    assert frames[0] < frames[1] / 2, frames
+    print(f"the deck stops at the clog: s = {verdicts[0][0]} as in the run to the limit, {frames[0]} dump frames "
+          f"of {frames[1]}")
+else:
+    print("liggghts not installed: the early stop of the discharge deck is not run here")
