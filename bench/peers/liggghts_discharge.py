@@ -10,7 +10,7 @@ after the opening in both codes: hopper's `run` of the opened pack, LIGGGHTS's r
 deck); tools/cross_code compares them.
 
     liggghts_discharge.py SCENE.yaml WORKDIR FIRST_SEED COUNT [--hopper build/hopper]
-                          [--pack-source hopper|liggghts]
+                          [--pack-source hopper|liggghts] [--threads 2]
 
 SCENE is the study scene as the comparison runs it (e.g. input/flat_D3.yaml softened to
 E x 0.001 with a 1 s time limit). A pack already done (its row in WORKDIR/rows.csv) is skipped,
@@ -36,9 +36,9 @@ def write_scene(path, scene):
         yaml.safe_dump(scene, f, sort_keys=False)
 
 
-def hopper_row(hopper, scene_path, out):
+def hopper_row(hopper, scene_path, out, threads):
     t0 = time.monotonic()
-    subprocess.run([hopper, "run", scene_path, "--out", out, "--overwrite", "--quiet", "--threads", "2",
+    subprocess.run([hopper, "run", scene_path, "--out", out, "--overwrite", "--quiet", "--threads", str(threads),
                     "--no-final-snapshot"], check=True, capture_output=True)
     with h5py.File(out) as f:
         r = f["results"][0]
@@ -67,7 +67,7 @@ def hopper_pack(a, base, seed, d, pack):
     scene["stages"] = ["pour", "settle"]
     write_scene(os.path.join(d, "pack.yaml"), scene)
     subprocess.run([a.hopper, "run", os.path.join(d, "pack.yaml"), "--out", pack, "--overwrite", "--quiet",
-                    "--threads", "2", "--stage-snapshots"], check=True, capture_output=True)
+                    "--threads", str(a.threads), "--stage-snapshots"], check=True, capture_output=True)
 
 
 def liggghts_pack(a, base, ref, seed, d, pack):
@@ -83,7 +83,7 @@ def liggghts_pack(a, base, ref, seed, d, pack):
     scene["stages"] = ["pour"]
     write_scene(os.path.join(d, "pack.yaml"), scene)
     subprocess.run([a.hopper, "run", os.path.join(d, "pack.yaml"), "--out", pack, "--overwrite", "--quiet",
-                    "--threads", "2"], check=True, capture_output=True)
+                    "--threads", str(a.threads)], check=True, capture_output=True)
 
 
 def main():
@@ -94,6 +94,8 @@ def main():
     ap.add_argument("count", type=int)
     ap.add_argument("--hopper", default=os.path.join(here, "..", "..", "build", "hopper"))
     ap.add_argument("--liggghts", default="liggghts")
+    ap.add_argument("--threads", type=int, default=2,
+                    help="hopper's threads (1 beside other work: OpenMP threads that wait for a core lose most)")
     ap.add_argument("--pack-source", choices=("hopper", "liggghts"), default="hopper",
                     help="who pours and settles the packs: hopper (pour.seed k) or LIGGGHTS (tools/liggghts_pour, seed k)")
     a = ap.parse_args()
@@ -136,7 +138,8 @@ def main():
                 scene["stages"] = ["pour", "discharge"]
                 scene.setdefault("contact", {})["friction_cap"] = cap
                 write_scene(os.path.join(d, f"open_{cap}.yaml"), scene)
-                row = hopper_row(a.hopper, os.path.join(d, f"open_{cap}.yaml"), os.path.join(d, f"open_{cap}.h5"))
+                row = hopper_row(a.hopper, os.path.join(d, f"open_{cap}.yaml"), os.path.join(d, f"open_{cap}.h5"),
+                                 a.threads)
                 w.writerow(dict(pack=seed, source=a.pack_source, code=code, **row))
                 f.flush()
             if (a.pack_source, seed, "liggghts") not in done:
