@@ -85,6 +85,40 @@ def write_csv(path, rows):
                         for k, v in r.items() if k in FIELDS})
 
 
+def write_page_table(path, rows):
+    """The result table of docs/results.md, one line per fitted configuration (rows of
+    mixture_fit.csv as fit_configuration gives them): replicas with the censored ones, the
+    chosen model (the start-up law of the mixture with its likelihood ratio and bootstrap p, or
+    the single law), the flows' share, the start-up median and mean and the flows' mean with
+    their 95 % profile intervals, and the all-rows mean (the independent-escape estimate)."""
+    def num(v, digits):  # significant digits; large values whole, with thousands separators
+        if not np.isfinite(v):
+            return "open"
+        if abs(v) < 10**digits:
+            return f"{v:.{digits}g}"
+        return f"{round(v, digits - 1 - int(math.floor(math.log10(abs(v))))):,.0f}"
+
+    def cell(v, lo, hi, digits):
+        if not np.isfinite(v):
+            return "-"
+        if not np.isfinite(hi):
+            return f"> {num(lo, digits)} at 95 % (open above)"
+        return f"{num(v, digits)} [{num(lo, digits)}, {num(hi, digits)}]"
+
+    lines = ["| D / d | cone angle | replicas (censored) | model (start-up law; LR, bootstrap p) | flows' share w "
+             "| start-up median | start-up mean | flows' mean | all rows: escapes / clogs |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        fit = f"{r['lr']:.1f}, p = {r['lr_p']:.2g}"
+        model = f"{r['startup_law']}; {fit}" if "flows" in r["model"] else f"{r['model']} alone; {fit}"
+        cells = [cell(r.get(q, math.nan), r.get(q + "_lo", math.nan), r.get(q + "_hi", math.nan),
+                      2 if q == "flow_share" else 3) for q in QUANTITIES]
+        lines.append(f"| {r['D_over_d']:g} | {r['cone_angle']:g} | {r['replicas']} ({r['censored']}) | {model} | "
+                     + " | ".join(cells) + f" | {num(r['all_rows_mean'], 3)} |")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def figure_pmf(out, c, clogged, censored, sel, row, card):
     """P(s) on log-linear axes with the best single law and the best mixture, the censored
     replicas marked."""

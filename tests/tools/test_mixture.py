@@ -139,6 +139,14 @@ for k, (w, m2) in truths.items():
     check(int(float(r["replicas_for_10pct_flow_mean"])) > 0, f"D = {D:g} d: a sample size for 10 %")
 for name, k in held.items():
     check(k >= 3, f"{name}: the truth inside {k} of 4 intervals")
+# the page's table: a line per configuration, its numbers those of mixture_fit.csv
+table = open(os.path.join(out, "result_table.md")).read().splitlines()[2:]
+check(len(table) == len(truths), f"result_table.md: {len(table)} lines for {len(truths)} configurations")
+for line, (k, r) in zip(table, sorted(fits.items())):
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    w_cell = f"{float(r['flow_share']):.2g} [{float(r['flow_share_lo']):.2g}, {float(r['flow_share_hi']):.2g}]"
+    check(cells[0] == f"{float(r['D_over_d']):g}" and cells[2] == f"{r['replicas']} ({r['censored']})"
+          and cells[4] == w_cell and cells[3].startswith(r["startup_law"]), f"result_table.md line {k}: {line}")
 with open(os.path.join(out, "what_diverges.csv")) as f:
     law = next(csv.DictReader(f))
 lo, hi = float(law["power_Dc_lo"]), float(law["power_Dc_hi"])
