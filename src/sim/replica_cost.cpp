@@ -187,9 +187,10 @@ std::string shared_cpu_note(int threads) {
     double load = 0;
     const unsigned cores = std::thread::hardware_concurrency();
     if (cores == 0 || getloadavg(&load, 1) != 1 || load <= cores - threads + 0.75) return "";
-    return fmt::format("note: the load average is {:.1f} on {} cores: other work shares this CPU, so the "
-                       "step was timed slower than on free cores (OpenMP threads that wait for a core "
-                       "lose most, a study beside others runs best on --threads 1)\n",
+    return fmt::format("note: the load average is {:.1f} on {} cores: other work shares this CPU, and unless "
+                       "it runs at a lower priority (nice) the step was timed slower than on free cores "
+                       "(OpenMP threads that wait for a core lose most: beside other work a study runs "
+                       "best on --threads 1)\n",
                        load, cores);
 }
 
